@@ -1,0 +1,58 @@
+//! # stokes-complex
+//!
+//! Cell complexes with exact signed incidence, for discrete exterior calculus.
+//!
+//! Every complex type implements [`CellComplex`]: cell counts per degree and the boundary
+//! operators ∂ₖ as sparse {−1, 0, +1} matrices ([`Incidence`]), from which the coboundary, the
+//! Euler characteristic, connected components, orientability and boundary loops are derived.
+//! Geometry is separate: [`Embedding`] (positions) and [`EdgeLengths`] (an intrinsic metric).
+//!
+//! | type | what |
+//! |---|---|
+//! | [`SimplicialComplex`] | any simplicial complex of dimension ≤ 3, manifold or not (graphs, triangle complexes, tetrahedral meshes) |
+//! | [`SurfaceMesh`] | a 2-manifold polygon surface with half-edges, one-rings and boundary loops in order |
+//! | [`CubicalComplex`] | pixel and voxel grids and their subcomplexes, Khalimsky coordinates |
+//! | [`DigitalSurface`] | the boundary of a voxel set as a closed quad surface |
+//! | [`Embedded`] | any of them with vertex positions |
+//!
+//! Readers and writers for OBJ, PLY, OFF, MEDIT `.mesh`, Matrix Market and DGtal `.vol` are in
+//! [`io`]; PNG/PGM/PPM images behind the `image` feature; Delaunay triangulations behind the
+//! `delaunay` feature; the standard spaces in [`generators`].
+//!
+//! ```
+//! use stokes_complex::{generators, CellComplex, check_boundary_of_boundary};
+//!
+//! let torus = generators::torus(2.0, 0.5, 24, 12).unwrap();
+//! assert_eq!(torus.cell_counts(), vec![288, 864, 576]);
+//! assert_eq!(torus.euler_characteristic(), 0);
+//! check_boundary_of_boundary(&torus).unwrap(); // ∂∂ = 0, exactly
+//!
+//! let klein = generators::klein_bottle(8, 6).unwrap();
+//! assert!(!klein.orientation().is_orientable());
+//! ```
+
+#![warn(missing_docs)]
+
+mod cell_complex;
+mod cubical;
+mod digital;
+mod error;
+mod faces;
+pub mod generators;
+mod geometry;
+mod incidence;
+pub mod io;
+mod simplicial;
+mod surface;
+
+pub use cell_complex::{
+    BoundaryLoop, CellComplex, Components, Orientation, check_boundary_of_boundary,
+};
+pub use cubical::CubicalComplex;
+pub use digital::{Adjacency, BinaryVolume, DigitalSurface, Surfel};
+pub use error::ComplexError;
+pub use faces::FaceList;
+pub use geometry::{EdgeLengths, Embedded, Embedding, check_finite};
+pub use incidence::Incidence;
+pub use simplicial::SimplicialComplex;
+pub use surface::{NONE, SurfaceMesh};

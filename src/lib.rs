@@ -1,0 +1,1 @@
+pub use stokes_complex as complex;
