@@ -1,1 +1,52 @@
-fn main() {}
+//! The `stokes` command-line tool: one subcommand per capability of the workspace.
+//!
+//! Conventions shared by every subcommand: vertex, edge and face ids are 0-based in file
+//! order; file formats are chosen by extension; with `--json` stdout holds exactly one JSON
+//! object (messages go to stderr); errors print one line and exit with status 1; files are
+//! written whole or not at all.
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+mod builtin;
+mod convert;
+mod info;
+mod input;
+
+/// Discrete exterior calculus on cell complexes.
+#[derive(Parser)]
+#[command(name = "stokes", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Print cell counts, Euler characteristic, orientability, components and boundary loops.
+    #[command(after_help = "Example: stokes info --mesh bunny.obj --json\n\
+        Example: stokes info              (the built-in torus)\n\
+        Example: stokes info --builtin klein-bottle")]
+    Info(info::InfoArgs),
+    /// Convert a mesh between OBJ, PLY, OFF and MEDIT .mesh (by extension).
+    #[command(after_help = "Example: stokes convert --mesh bunny.obj --out bunny.ply")]
+    Convert(convert::ConvertArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Info(a) => info::run(&a),
+        Command::Convert(a) => convert::run(&a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("stokes: error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// The error type of the commands: a message for the one-line report.
+pub type CliResult<T> = Result<T, Box<dyn std::error::Error>>;

@@ -45,7 +45,7 @@ impl BinaryVolume {
     /// As [`new`](Self::new).
     pub fn from_fn(
         size: [usize; 3],
-        inside: impl Fn(usize, usize, usize) -> bool,
+        mut inside: impl FnMut(usize, usize, usize) -> bool,
     ) -> Result<Self, ComplexError> {
         let mut data = Vec::with_capacity(size.iter().product());
         for z in 0..size[2] {

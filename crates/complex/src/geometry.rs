@@ -79,9 +79,9 @@ pub(crate) fn dist(a: [f64; 3], b: [f64; 3]) -> f64 {
 ///
 /// ```
 /// use stokes_complex::{generators, CellComplex, Embedding};
-/// let sphere = generators::icosphere(2).unwrap();
+/// let sphere = generators::icosphere(3).unwrap();
 /// let area: f64 = (0..sphere.num_cells(2)).map(|f| sphere.face_area(f)).sum();
-/// assert!((area - 4.0 * std::f64::consts::PI).abs() < 0.2);
+/// assert!((area - 4.0 * std::f64::consts::PI).abs() < 0.1);
 /// ```
 #[derive(Clone, Debug)]
 pub struct Embedded<C> {

@@ -10,14 +10,36 @@ use crate::ComplexError;
 /// coboundary (the discrete exterior derivative on primal cochains), dₖ₋₁ = ∂ₖᵀ.
 ///
 /// Invariants (checked by [`Incidence::from_columns`]): row indices are `< nrows`, no row
-/// repeats inside a column, signs are ±1.
-#[derive(Clone, Debug, PartialEq, Eq)]
+/// repeats inside a column, signs are ±1. Equality compares the matrices, not the order in
+/// which a column's entries happen to be stored.
+#[derive(Clone, Debug)]
 pub struct Incidence {
     nrows: usize,
     col_ptr: Vec<usize>,
     row_idx: Vec<u32>,
     sign: Vec<i8>,
 }
+
+impl PartialEq for Incidence {
+    fn eq(&self, other: &Self) -> bool {
+        if self.nrows != other.nrows || self.col_ptr != other.col_ptr {
+            return false;
+        }
+        let mut a = Vec::new();
+        let mut b = Vec::new();
+        (0..self.ncols()).all(|j| {
+            a.clear();
+            b.clear();
+            a.extend(self.column(j));
+            b.extend(other.column(j));
+            a.sort_unstable();
+            b.sort_unstable();
+            a == b
+        })
+    }
+}
+
+impl Eq for Incidence {}
 
 impl Incidence {
     /// Builds a matrix from its columns in compressed form: column `j` holds the entries

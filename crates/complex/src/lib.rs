@@ -10,6 +10,7 @@
 //! | type | what |
 //! |---|---|
 //! | [`SimplicialComplex`] | any simplicial complex of dimension ≤ 3, manifold or not (graphs, triangle complexes, tetrahedral meshes) |
+//! | [`PolygonComplex`] | any polygon 2-complex, manifold or not (for dirty meshes) |
 //! | [`SurfaceMesh`] | a 2-manifold polygon surface with half-edges, one-rings and boundary loops in order |
 //! | [`CubicalComplex`] | pixel and voxel grids and their subcomplexes, Khalimsky coordinates |
 //! | [`DigitalSurface`] | the boundary of a voxel set as a closed quad surface |
@@ -35,12 +36,16 @@
 
 mod cell_complex;
 mod cubical;
+#[cfg(feature = "delaunay")]
+pub mod delaunay;
 mod digital;
 mod error;
 mod faces;
 pub mod generators;
 mod geometry;
 mod incidence;
+mod polygonal;
+pub mod raster;
 pub mod io;
 mod simplicial;
 mod surface;
@@ -54,5 +59,7 @@ pub use error::ComplexError;
 pub use faces::FaceList;
 pub use geometry::{EdgeLengths, Embedded, Embedding, check_finite};
 pub use incidence::Incidence;
+pub use polygonal::PolygonComplex;
+pub use raster::Image;
 pub use simplicial::SimplicialComplex;
 pub use surface::{NONE, SurfaceMesh};

@@ -27,7 +27,7 @@ pub const NONE: u32 = u32::MAX;
 /// of (lower, higher) — the endpoints of multi-edges, which only
 /// [`DigitalSurface`](crate::DigitalSurface) can create, are ordered by half-edge.
 ///
-/// **Boundary.** ∂₁[a,b] = b − a; ∂₂ f = Σ over its half-edges of ±edge, + where the half-edge
+/// **Boundary.** ∂₁\[a,b\] = b − a; ∂₂ f = Σ over its half-edges of ±edge, + where the half-edge
 /// runs from the lower to the higher vertex.
 ///
 /// ```
@@ -448,6 +448,29 @@ impl SurfaceMesh {
         Self::new(n_vertices, &FaceList::from_triangles(tris))
     }
 
+    /// The heap memory held by the connectivity arrays, in bytes (the boundary matrices,
+    /// built on first request, included once built).
+    pub fn heap_size_bytes(&self) -> usize {
+        fn v<T>(x: &Vec<T>) -> usize {
+            x.capacity() * std::mem::size_of::<T>()
+        }
+        let inc = |i: &OnceLock<Incidence>| {
+            i.get().map_or(0, |m| {
+                m.col_ptr().len() * 8 + m.row_indices().len() * 4 + m.signs().len()
+            })
+        };
+        v(&self.face_start)
+            + v(&self.he_vertex)
+            + v(&self.he_face)
+            + v(&self.he_twin)
+            + v(&self.he_edge)
+            + v(&self.edge_vertices)
+            + v(&self.edge_halfedge)
+            + v(&self.vertex_halfedge)
+            + inc(&self.boundary[0])
+            + inc(&self.boundary[1])
+    }
+
     /// The number of vertices.
     pub fn num_vertices(&self) -> usize {
         self.n_vertices
@@ -552,6 +575,19 @@ impl SurfaceMesh {
     /// True when the edge lies on the boundary (one face).
     pub fn is_boundary_edge(&self, e: usize) -> bool {
         self.he_twin[self.edge_halfedge[e] as usize] == NONE
+    }
+
+    /// True when the vertex lies on the boundary (an unreferenced vertex is not).
+    pub fn is_boundary_vertex(&self, v: usize) -> bool {
+        let h = self.vertex_halfedge[v];
+        if h == NONE {
+            return false;
+        }
+        if self.he_twin[h as usize] == NONE {
+            return true;
+        }
+        // on a non-orientable component the boundary half-edge at v may end at v
+        self.walk_vertex(v, |_, _| {}).is_some_and(|(_, closed)| !closed)
     }
 
     /// The vertices no face uses.

@@ -1,0 +1,214 @@
+//! `stokes info`: what a complex is, topologically.
+
+use crate::input::{Input, InputArgs};
+use clap::Args;
+use serde_json::{Value, json};
+use stokes_complex::io::MeshData;
+use stokes_complex::{
+    Adjacency, CellComplex, ComplexError, DigitalSurface, PolygonComplex, SurfaceMesh,
+};
+
+/// Arguments of `stokes info`.
+#[derive(Args, Debug)]
+pub struct InfoArgs {
+    #[command(flatten)]
+    input: InputArgs,
+    /// Print one JSON object on stdout instead of text.
+    #[arg(long)]
+    json: bool,
+}
+
+/// At most this many offending elements are listed per kind of problem.
+const LIST: usize = 10;
+
+/// The summary every complex gets from the trait alone.
+fn summary<C: CellComplex>(c: &C) -> serde_json::Map<String, Value> {
+    let o = c.orientation();
+    let loops = c.boundary_loops();
+    let mut m = serde_json::Map::new();
+    m.insert("dimension".into(), json!(c.dim()));
+    m.insert("cells".into(), json!(c.cell_counts()));
+    m.insert("euler_characteristic".into(), json!(c.euler_characteristic()));
+    let orientable = if o.branching_facet.is_some() {
+        Value::Null
+    } else {
+        json!(o.is_orientable())
+    };
+    m.insert("orientable".into(), orientable);
+    m.insert(
+        "consistently_oriented".into(),
+        json!(o.is_consistent() && o.branching_facet.is_none()),
+    );
+    m.insert("components".into(), json!(c.connected_components().count));
+    if c.dim() == 2 {
+        m.insert("boundary_loops".into(), json!(loops.len()));
+        m.insert(
+            "boundary_loop_lengths".into(),
+            json!(loops.iter().map(|l| l.edges.len()).collect::<Vec<_>>()),
+        );
+    } else {
+        m.insert("boundary_loops".into(), Value::Null);
+    }
+    m.insert("boundary_facets".into(), json!(c.boundary_facets().len()));
+    m
+}
+
+fn mesh_report(mesh: &MeshData) -> crate::CliResult<serde_json::Map<String, Value>> {
+    let mut problems: Vec<String> = Vec::new();
+    let unref = mesh.unreferenced_vertices();
+    let (mut m, manifold) = if !mesh.tets.is_empty() {
+        let c = mesh.to_simplicial()?;
+        let mut m = summary(&c);
+        let o = c.orientation();
+        if let Some(f) = o.branching_facet {
+            problems.push(format!(
+                "non-manifold triangle {:?}: in more than two tetrahedra",
+                c.cell_vertices(2, f)
+            ));
+        }
+        if let Some(f) = o.inconsistent_facet {
+            problems.push(format!(
+                "inconsistent orientation at triangle {:?}",
+                c.cell_vertices(2, f)
+            ));
+        }
+        m.insert("kind".into(), json!("tetrahedral"));
+        (m, o.branching_facet.is_none())
+    } else {
+        let c = PolygonComplex::new(mesh.positions.len(), &mesh.faces)?;
+        let mut m = summary(&c);
+        let kind = if mesh.faces.all_triangles() {
+            "triangle surface"
+        } else {
+            "polygon surface"
+        };
+        m.insert("kind".into(), json!(kind));
+        let manifold = match SurfaceMesh::new(mesh.positions.len(), &mesh.faces) {
+            Ok(_) => true,
+            Err(
+                e @ (ComplexError::NonManifoldEdge { .. }
+                | ComplexError::NonManifoldVertex { .. }
+                | ComplexError::InconsistentOrientation { .. }),
+            ) => {
+                problems.push(e.to_string());
+                false
+            }
+            Err(e) => return Err(e.into()),
+        };
+        // every branching edge, not only the first the surface constructor met
+        let counts = c.coface_counts(1);
+        let branching: Vec<_> = (0..c.num_cells(1)).filter(|&e| counts[e] > 2).collect();
+        if branching.len() > 1 {
+            problems.push(format!(
+                "{} edges are in more than two faces (first: {:?})",
+                branching.len(),
+                branching
+                    .iter()
+                    .take(LIST)
+                    .map(|&e| c.edges()[e])
+                    .collect::<Vec<_>>()
+            ));
+        }
+        (m, manifold)
+    };
+    if !unref.is_empty() {
+        problems.push(format!(
+            "{} unreferenced vertices (first: {:?}); they count as components and in χ; \
+             `stokes convert --drop-unreferenced` removes them",
+            unref.len(),
+            &unref[..unref.len().min(LIST)]
+        ));
+    }
+    m.insert("manifold".into(), json!(manifold));
+    m.insert("unreferenced_vertices".into(), json!(unref.len()));
+    m.insert("problems".into(), json!(problems));
+    Ok(m)
+}
+
+/// Runs the command.
+pub fn run(a: &InfoArgs) -> crate::CliResult<()> {
+    let input = a.input.load()?;
+    let (name, mut report) = match &input {
+        Input::Mesh(mesh, name) => (name.clone(), mesh_report(mesh)?),
+        Input::Image(img, name) => {
+            let g = img.grid(1.0)?;
+            let mut m = summary(&g);
+            m.insert("kind".into(), json!("pixel grid"));
+            m.insert("manifold".into(), json!(true));
+            m.insert("size".into(), json!([img.width(), img.height()]));
+            m.insert("channels".into(), json!(img.channels()));
+            (name.clone(), m)
+        }
+        Input::Volume(vol, name) => {
+            let bin = vol.threshold(a.input.threshold);
+            let solid = bin.to_cubical(vol.spacing)?;
+            let mut m = summary(&solid);
+            m.insert("kind".into(), json!("voxel set"));
+            m.insert("size".into(), json!(vol.size));
+            m.insert("voxels".into(), json!(bin.count()));
+            // the solid closure is a manifold with boundary only without edge/corner contacts;
+            // its boundary surface is always made a manifold by the (6,18) convention
+            let surf = DigitalSurface::new(&bin, vol.spacing, Adjacency::Object6)?;
+            let mut s = summary(&surf);
+            s.insert("kind".into(), json!("digital surface (6,18)"));
+            s.insert("manifold".into(), json!(true));
+            m.insert("surface".into(), Value::Object(s));
+            m.insert(
+                "manifold".into(),
+                json!(solid.orientation().branching_facet.is_none()),
+            );
+            (name.clone(), m)
+        }
+    };
+    report.insert("input".into(), json!(name));
+    if a.json {
+        println!("{}", Value::Object(report));
+    } else {
+        print_text(&report, "");
+    }
+    Ok(())
+}
+
+fn print_text(m: &serde_json::Map<String, Value>, indent: &str) {
+    let order = [
+        "input",
+        "kind",
+        "size",
+        "channels",
+        "voxels",
+        "dimension",
+        "cells",
+        "euler_characteristic",
+        "orientable",
+        "consistently_oriented",
+        "manifold",
+        "components",
+        "boundary_loops",
+        "boundary_loop_lengths",
+        "boundary_facets",
+        "unreferenced_vertices",
+    ];
+    for k in order {
+        if let Some(v) = m.get(k) {
+            let text = match v {
+                Value::Bool(true) => "yes".to_string(),
+                Value::Bool(false) => "no".to_string(),
+                Value::Null => "n/a".to_string(),
+                Value::String(s) => s.clone(),
+                other => other.to_string(),
+            };
+            println!("{indent}{}: {text}", k.replace('_', " "));
+        }
+    }
+    if let Some(Value::Array(p)) = m.get("problems") {
+        for item in p {
+            if let Value::String(s) = item {
+                println!("{indent}problem: {s}");
+            }
+        }
+    }
+    if let Some(Value::Object(s)) = m.get("surface") {
+        println!("{indent}boundary surface:");
+        print_text(s, &format!("{indent}  "));
+    }
+}

@@ -1,0 +1,201 @@
+//! The `stokes` binary as a user runs it.
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use stokes_complex::io;
+
+fn stokes(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_stokes"))
+        .args(args)
+        .output()
+        .expect("run stokes")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("stokes-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d.join(name)
+}
+
+fn json(args: &[&str]) -> Value {
+    let out = stokes(args);
+    assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).expect("stdout is exactly one JSON object")
+}
+
+/// Fails with exit status 1 and exactly one line on stderr, nothing on stdout.
+fn fails(args: &[&str]) -> String {
+    let out = stokes(args);
+    assert_eq!(out.status.code(), Some(1), "{args:?} should fail");
+    assert!(out.stdout.is_empty());
+    let err = String::from_utf8_lossy(&out.stderr).to_string();
+    assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
+    err
+}
+
+#[test]
+fn info_on_the_builtin_torus() {
+    let out = stokes(&["info"]);
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("euler characteristic: 0"), "{text}");
+    assert!(text.contains("orientable: yes"));
+    let v = json(&["info", "--json"]);
+    for key in [
+        "cells",
+        "euler_characteristic",
+        "orientable",
+        "manifold",
+        "components",
+        "boundary_loops",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    assert_eq!(v["cells"], serde_json::json!([512, 1536, 1024]));
+}
+
+#[test]
+fn builtins_have_their_invariants() {
+    // (name, χ, orientable, boundary loops)
+    let cases = [
+        ("sphere", 2, true, 0),
+        ("klein-bottle", 0, false, 0),
+        ("projective-plane", 1, false, 0),
+        ("mobius", 0, false, 1),
+        ("disk", 1, true, 1),
+        ("annulus", 0, true, 2),
+        ("genus2", -2, true, 0),
+    ];
+    for (name, chi, orientable, loops) in cases {
+        let v = json(&["info", "--builtin", name, "--json"]);
+        assert_eq!(v["euler_characteristic"], chi, "{name}");
+        assert_eq!(v["orientable"], orientable, "{name}");
+        assert_eq!(v["boundary_loops"], loops, "{name}");
+        assert_eq!(v["manifold"], true, "{name}");
+    }
+    let v = json(&["info", "--builtin", "cube-tets", "--json"]);
+    assert_eq!(v["euler_characteristic"], 1);
+    assert_eq!(v["dimension"], 3);
+    fails(&["info", "--builtin", "teapot"]);
+}
+
+#[test]
+fn dirty_meshes_are_reported_not_fatal() {
+    let p = tmp("dirty.obj");
+    // three faces on edge (1,2), and an unreferenced vertex 6
+    std::fs::write(
+        &p,
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nv 1 1 1\nv 2 2 2\nv 9 9 9\nf 1 2 3\nf 2 3 4\nf 3 2 5\nf 1 4 6\n",
+    )
+    .unwrap();
+    let v = json(&["info", "--mesh", p.to_str().unwrap(), "--json"]);
+    assert_eq!(v["manifold"], false);
+    assert_eq!(v["unreferenced_vertices"], 1);
+    let problems = v["problems"].as_array().unwrap();
+    assert!(problems.iter().any(|p| p.as_str().unwrap().contains("non-manifold edge (1, 2)")));
+    // a command that needs a surface would refuse it; info exits 0
+    let p2 = tmp("flipped.obj");
+    std::fs::write(&p2, "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3\nf 1 4 3\n").unwrap();
+    let v = json(&["info", "--mesh", p2.to_str().unwrap(), "--json"]);
+    assert_eq!(v["manifold"], false);
+    assert_eq!(v["consistently_oriented"], false);
+}
+
+#[test]
+fn bad_files_fail_with_one_line() {
+    let cases: [(&str, &[u8]); 6] = [
+        ("trunc.ply", b"ply\nformat binary_little_endian 1.0\nelement vertex 1000000000\nproperty float x\nproperty float y\nproperty float z\nend_header\n\x00\x00"),
+        ("garbage.obj", b"v 0 0 zero\n"),
+        ("range.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n"),
+        ("nan.off", b"OFF\n3 1 0\n0 0 0\n1 0 nan\n0 1 0\n3 0 1 2\n"),
+        ("empty.obj", b""),
+        ("repeat.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 2 3 1\n"),
+    ];
+    for (name, bytes) in cases {
+        let p = tmp(name);
+        std::fs::write(&p, bytes).unwrap();
+        let err = fails(&["info", "--mesh", p.to_str().unwrap()]);
+        assert!(err.starts_with("stokes: error:"), "{name}: {err}");
+    }
+    fails(&["info", "--mesh", "/nonexistent/file.obj"]);
+    fails(&["info", "--mesh", "model.xyz"]);
+}
+
+#[test]
+fn convert_round_trips_and_never_leaves_half_files() {
+    let src = tmp("torus.obj");
+    let m = io::MeshData::from_surface(&stokes_complex::generators::torus(1.0, 0.3, 7, 5).unwrap());
+    io::write_mesh(&src, &m).unwrap();
+    let mut prev = src.clone();
+    for ext in ["ply", "off", "mesh", "obj"] {
+        let next = tmp(&format!("torus-conv.{ext}"));
+        let out = stokes(&["convert", "--mesh", prev.to_str().unwrap(), "--out", next.to_str().unwrap()]);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let back = io::read_mesh(&next).unwrap();
+        assert_eq!(back.faces, m.faces, "{ext}");
+        for (a, b) in back.positions.iter().zip(&m.positions) {
+            for i in 0..3 {
+                assert_eq!(a[i].to_bits(), b[i].to_bits(), "{ext}");
+            }
+        }
+        prev = next;
+    }
+    let ascii = tmp("torus-ascii.ply");
+    let out = stokes(&["convert", "--mesh", src.to_str().unwrap(), "--out", ascii.to_str().unwrap(), "--ascii"]);
+    assert!(out.status.success());
+    assert!(std::fs::read(&ascii).unwrap().starts_with(b"ply\nformat ascii 1.0"));
+    // an unknown output format fails and writes nothing
+    let bad = tmp("torus.xyz");
+    fails(&["convert", "--mesh", src.to_str().unwrap(), "--out", bad.to_str().unwrap()]);
+    assert!(!bad.exists());
+    // a directory that does not exist
+    fails(&["convert", "--mesh", src.to_str().unwrap(), "--out", "/nonexistent/dir/x.obj"]);
+    let dir = src.parent().unwrap();
+    let leftovers: Vec<_> = std::fs::read_dir(dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().contains(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty(), "temporary files left: {leftovers:?}");
+}
+
+#[test]
+fn images_and_volumes() {
+    let p = tmp("img.png");
+    let img = stokes_complex::Image::new(5, 3, 1, (0..15).map(|i| i as f64 / 15.0).collect()).unwrap();
+    stokes_complex::raster::write_image(&p, &img, 8).unwrap();
+    let v = json(&["info", "--image", p.to_str().unwrap(), "--json"]);
+    assert_eq!(v["cells"], serde_json::json!([24, 38, 15]));
+    assert_eq!(v["euler_characteristic"], 1);
+    assert_eq!(v["boundary_loops"], 1);
+
+    let vol = io::vol::GrayVolume::from_binary(&stokes_complex::generators::voxel_torus(16, 0.6, 0.25).unwrap());
+    let vp = tmp("torus.vol");
+    io::vol::write_volume(&vp, &vol).unwrap();
+    let v = json(&["info", "--volume", vp.to_str().unwrap(), "--json"]);
+    assert_eq!(v["euler_characteristic"], 0);
+    assert_eq!(v["surface"]["euler_characteristic"], 0);
+    assert_eq!(v["surface"]["boundary_loops"], 0);
+
+    // a directory of PNG slices: a 4×4×3 block
+    let dir = tmp("slices");
+    std::fs::create_dir_all(&dir).unwrap();
+    for z in 0..3 {
+        let s = stokes_complex::Image::new(4, 4, 1, vec![1.0; 16]).unwrap();
+        stokes_complex::raster::write_image(&dir.join(format!("s{z}.png")), &s, 8).unwrap();
+    }
+    let v = json(&["info", "--volume", dir.to_str().unwrap(), "--json"]);
+    assert_eq!(v["voxels"], 48);
+    assert_eq!(v["surface"]["euler_characteristic"], 2);
+    fails(&["info", "--image", Path::new("/nonexistent.png").to_str().unwrap()]);
+}
+
+#[test]
+fn every_subcommand_help_has_an_example() {
+    for sub in ["info", "convert"] {
+        let out = stokes(&[sub, "--help"]);
+        assert!(out.status.success());
+        assert!(String::from_utf8_lossy(&out.stdout).contains("Example:"), "{sub}");
+    }
+}
