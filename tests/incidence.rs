@@ -2,13 +2,16 @@
 
 use proptest::prelude::*;
 use stokes_complex::{
-    Adjacency, BinaryVolume, CellComplex, CubicalComplex, DigitalSurface, FaceList,
-    PolygonComplex, SimplicialComplex, check_boundary_of_boundary,
+    Adjacency, BinaryVolume, CellComplex, CubicalComplex, DigitalSurface, FaceList, PolygonComplex,
+    SimplicialComplex, check_boundary_of_boundary,
 };
 
 /// Sign of the permutation taking `a` to `b` (same elements), by cycle counting.
 fn perm_sign(a: &[u32], b: &[u32]) -> i8 {
-    let pos: Vec<usize> = a.iter().map(|x| b.iter().position(|y| y == x).unwrap()).collect();
+    let pos: Vec<usize> = a
+        .iter()
+        .map(|x| b.iter().position(|y| y == x).unwrap())
+        .collect();
     let mut seen = vec![false; pos.len()];
     let mut sign = 1;
     for i in 0..pos.len() {
@@ -175,7 +178,10 @@ fn pixel_grid_cells_and_orientation() {
             let mut circulation = 0.0;
             for (e, s) in b.column(f) {
                 let ev = g.cell_vertices(1, e);
-                let (t, h) = (g.vertex_position(ev[0] as usize), g.vertex_position(ev[1] as usize));
+                let (t, h) = (
+                    g.vertex_position(ev[0] as usize),
+                    g.vertex_position(ev[1] as usize),
+                );
                 // ∮ x dy over the oriented boundary = area (+1 for counter-clockwise)
                 circulation += s as f64 * 0.5 * (t[0] + h[0]) * (h[1] - t[1]);
             }

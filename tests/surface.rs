@@ -2,8 +2,8 @@
 //! the offending element, one-rings and boundary loops in order.
 
 use stokes_complex::{
-    CellComplex, ComplexError, Embedding, FaceList, PolygonComplex, SimplicialComplex,
-    SurfaceMesh, generators,
+    CellComplex, ComplexError, Embedding, FaceList, PolygonComplex, SimplicialComplex, SurfaceMesh,
+    generators,
 };
 
 fn tris_of(m: &SurfaceMesh) -> Vec<[u32; 3]> {
@@ -41,27 +41,87 @@ fn surface_mesh_agrees_with_simplicial_complex() {
 fn errors_name_the_offending_element() {
     // three faces on edge (0, 1)
     let e = SurfaceMesh::from_triangles(5, &[[0, 1, 2], [1, 0, 3], [0, 1, 4]]).unwrap_err();
-    assert!(matches!(e, ComplexError::NonManifoldEdge { a: 0, b: 1, count: 3, .. }), "{e}");
+    assert!(
+        matches!(
+            e,
+            ComplexError::NonManifoldEdge {
+                a: 0,
+                b: 1,
+                count: 3,
+                ..
+            }
+        ),
+        "{e}"
+    );
     // two fans at vertex 0 (a bow tie)
     let e = SurfaceMesh::from_triangles(5, &[[0, 1, 2], [0, 3, 4]]).unwrap_err();
-    assert!(matches!(e, ComplexError::NonManifoldVertex { vertex: 0, fans: 2 }), "{e}");
+    assert!(
+        matches!(e, ComplexError::NonManifoldVertex { vertex: 0, fans: 2 }),
+        "{e}"
+    );
     // a square whose second triangle is wound the wrong way
     let e = SurfaceMesh::from_triangles(4, &[[0, 1, 2], [0, 3, 2]]).unwrap_err();
     assert!(
-        matches!(e, ComplexError::InconsistentOrientation { a: 0, b: 2, f0: 0, f1: 1 }),
+        matches!(
+            e,
+            ComplexError::InconsistentOrientation {
+                a: 0,
+                b: 2,
+                f0: 0,
+                f1: 1
+            }
+        ),
         "{e}"
     );
     // the same triangle twice, alone (it would glue into a "pillow") and inside a mesh
     let e = SurfaceMesh::from_triangles(3, &[[0, 1, 2], [0, 2, 1]]).unwrap_err();
-    assert!(matches!(e, ComplexError::RepeatedCell { first: 0, second: 1 }), "{e}");
+    assert!(
+        matches!(
+            e,
+            ComplexError::RepeatedCell {
+                first: 0,
+                second: 1
+            }
+        ),
+        "{e}"
+    );
     let e = SurfaceMesh::from_triangles(4, &[[0, 1, 2], [0, 2, 3], [2, 1, 0]]).unwrap_err();
-    assert!(matches!(e, ComplexError::RepeatedCell { first: 0, second: 2 }), "{e}");
+    assert!(
+        matches!(
+            e,
+            ComplexError::RepeatedCell {
+                first: 0,
+                second: 2
+            }
+        ),
+        "{e}"
+    );
     let e = SurfaceMesh::from_triangles(3, &[[0, 1, 3]]).unwrap_err();
-    assert!(matches!(e, ComplexError::IndexOutOfRange { cell: 0, vertex: 3, .. }), "{e}");
+    assert!(
+        matches!(
+            e,
+            ComplexError::IndexOutOfRange {
+                cell: 0,
+                vertex: 3,
+                ..
+            }
+        ),
+        "{e}"
+    );
     let e = SurfaceMesh::new(3, &FaceList::new()).unwrap_err();
     assert_eq!(e, ComplexError::Empty);
     let e = SurfaceMesh::new(3, &FaceList::from_polygons(&[vec![0u32, 1]])).unwrap_err();
-    assert!(matches!(e, ComplexError::BadCellSize { cell: 0, len: 2, .. }), "{e}");
+    assert!(
+        matches!(
+            e,
+            ComplexError::BadCellSize {
+                cell: 0,
+                len: 2,
+                ..
+            }
+        ),
+        "{e}"
+    );
 }
 
 #[test]
@@ -112,8 +172,11 @@ fn boundary_loops_keep_the_surface_on_their_left() {
     let mut signed: Vec<f64> = loops
         .iter()
         .map(|l| {
-            let p: Vec<[f64; 3]> =
-                l.vertices.iter().map(|&v| a.vertex_position(v as usize)).collect();
+            let p: Vec<[f64; 3]> = l
+                .vertices
+                .iter()
+                .map(|&v| a.vertex_position(v as usize))
+                .collect();
             (0..p.len())
                 .map(|i| {
                     let (s, t) = (p[i], p[(i + 1) % p.len()]);
@@ -145,7 +208,9 @@ fn non_orientable_surfaces_are_surfaces() {
     assert!(!m.is_orientable());
     let loops = m.boundary_loops();
     assert_eq!(loops.len(), 1);
-    let nb = (0..m.num_edges()).filter(|&e| m.is_boundary_edge(e)).count();
+    let nb = (0..m.num_edges())
+        .filter(|&e| m.is_boundary_edge(e))
+        .count();
     assert_eq!(loops[0].edges.len(), nb);
     // one-rings of boundary vertices of the Möbius strip cover every face at the vertex
     for v in 0..m.num_vertices() {

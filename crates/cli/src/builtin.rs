@@ -42,11 +42,7 @@ pub fn mesh(name: &str) -> crate::CliResult<MeshData> {
             }
         }
         other => {
-            return Err(format!(
-                "unknown built-in '{other}' (known: {})",
-                NAMES.join(", ")
-            )
-            .into());
+            return Err(format!("unknown built-in '{other}' (known: {})", NAMES.join(", ")).into());
         }
     })
 }

@@ -28,7 +28,10 @@ fn summary<C: CellComplex>(c: &C) -> serde_json::Map<String, Value> {
     let mut m = serde_json::Map::new();
     m.insert("dimension".into(), json!(c.dim()));
     m.insert("cells".into(), json!(c.cell_counts()));
-    m.insert("euler_characteristic".into(), json!(c.euler_characteristic()));
+    m.insert(
+        "euler_characteristic".into(),
+        json!(c.euler_characteristic()),
+    );
     let orientable = if o.branching_facet.is_some() {
         Value::Null
     } else {

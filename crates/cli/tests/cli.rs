@@ -20,7 +20,11 @@ fn tmp(name: &str) -> PathBuf {
 
 fn json(args: &[&str]) -> Value {
     let out = stokes(args);
-    assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     serde_json::from_slice(&out.stdout).expect("stdout is exactly one JSON object")
 }
 
@@ -93,10 +97,18 @@ fn dirty_meshes_are_reported_not_fatal() {
     assert_eq!(v["manifold"], false);
     assert_eq!(v["unreferenced_vertices"], 1);
     let problems = v["problems"].as_array().unwrap();
-    assert!(problems.iter().any(|p| p.as_str().unwrap().contains("non-manifold edge (1, 2)")));
+    assert!(
+        problems
+            .iter()
+            .any(|p| p.as_str().unwrap().contains("non-manifold edge (1, 2)"))
+    );
     // a command that needs a surface would refuse it; info exits 0
     let p2 = tmp("flipped.obj");
-    std::fs::write(&p2, "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3\nf 1 4 3\n").unwrap();
+    std::fs::write(
+        &p2,
+        "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3\nf 1 4 3\n",
+    )
+    .unwrap();
     let v = json(&["info", "--mesh", p2.to_str().unwrap(), "--json"]);
     assert_eq!(v["manifold"], false);
     assert_eq!(v["consistently_oriented"], false);
@@ -130,8 +142,18 @@ fn convert_round_trips_and_never_leaves_half_files() {
     let mut prev = src.clone();
     for ext in ["ply", "off", "mesh", "obj"] {
         let next = tmp(&format!("torus-conv.{ext}"));
-        let out = stokes(&["convert", "--mesh", prev.to_str().unwrap(), "--out", next.to_str().unwrap()]);
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let out = stokes(&[
+            "convert",
+            "--mesh",
+            prev.to_str().unwrap(),
+            "--out",
+            next.to_str().unwrap(),
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
         let back = io::read_mesh(&next).unwrap();
         assert_eq!(back.faces, m.faces, "{ext}");
         for (a, b) in back.positions.iter().zip(&m.positions) {
@@ -142,15 +164,38 @@ fn convert_round_trips_and_never_leaves_half_files() {
         prev = next;
     }
     let ascii = tmp("torus-ascii.ply");
-    let out = stokes(&["convert", "--mesh", src.to_str().unwrap(), "--out", ascii.to_str().unwrap(), "--ascii"]);
+    let out = stokes(&[
+        "convert",
+        "--mesh",
+        src.to_str().unwrap(),
+        "--out",
+        ascii.to_str().unwrap(),
+        "--ascii",
+    ]);
     assert!(out.status.success());
-    assert!(std::fs::read(&ascii).unwrap().starts_with(b"ply\nformat ascii 1.0"));
+    assert!(
+        std::fs::read(&ascii)
+            .unwrap()
+            .starts_with(b"ply\nformat ascii 1.0")
+    );
     // an unknown output format fails and writes nothing
     let bad = tmp("torus.xyz");
-    fails(&["convert", "--mesh", src.to_str().unwrap(), "--out", bad.to_str().unwrap()]);
+    fails(&[
+        "convert",
+        "--mesh",
+        src.to_str().unwrap(),
+        "--out",
+        bad.to_str().unwrap(),
+    ]);
     assert!(!bad.exists());
     // a directory that does not exist
-    fails(&["convert", "--mesh", src.to_str().unwrap(), "--out", "/nonexistent/dir/x.obj"]);
+    fails(&[
+        "convert",
+        "--mesh",
+        src.to_str().unwrap(),
+        "--out",
+        "/nonexistent/dir/x.obj",
+    ]);
     let dir = src.parent().unwrap();
     let leftovers: Vec<_> = std::fs::read_dir(dir)
         .unwrap()
@@ -163,14 +208,17 @@ fn convert_round_trips_and_never_leaves_half_files() {
 #[test]
 fn images_and_volumes() {
     let p = tmp("img.png");
-    let img = stokes_complex::Image::new(5, 3, 1, (0..15).map(|i| i as f64 / 15.0).collect()).unwrap();
+    let img =
+        stokes_complex::Image::new(5, 3, 1, (0..15).map(|i| i as f64 / 15.0).collect()).unwrap();
     stokes_complex::raster::write_image(&p, &img, 8).unwrap();
     let v = json(&["info", "--image", p.to_str().unwrap(), "--json"]);
     assert_eq!(v["cells"], serde_json::json!([24, 38, 15]));
     assert_eq!(v["euler_characteristic"], 1);
     assert_eq!(v["boundary_loops"], 1);
 
-    let vol = io::vol::GrayVolume::from_binary(&stokes_complex::generators::voxel_torus(16, 0.6, 0.25).unwrap());
+    let vol = io::vol::GrayVolume::from_binary(
+        &stokes_complex::generators::voxel_torus(16, 0.6, 0.25).unwrap(),
+    );
     let vp = tmp("torus.vol");
     io::vol::write_volume(&vp, &vol).unwrap();
     let v = json(&["info", "--volume", vp.to_str().unwrap(), "--json"]);
@@ -188,7 +236,11 @@ fn images_and_volumes() {
     let v = json(&["info", "--volume", dir.to_str().unwrap(), "--json"]);
     assert_eq!(v["voxels"], 48);
     assert_eq!(v["surface"]["euler_characteristic"], 2);
-    fails(&["info", "--image", Path::new("/nonexistent.png").to_str().unwrap()]);
+    fails(&[
+        "info",
+        "--image",
+        Path::new("/nonexistent.png").to_str().unwrap(),
+    ]);
 }
 
 #[test]
@@ -196,6 +248,9 @@ fn every_subcommand_help_has_an_example() {
     for sub in ["info", "convert"] {
         let out = stokes(&[sub, "--help"]);
         assert!(out.status.success());
-        assert!(String::from_utf8_lossy(&out.stdout).contains("Example:"), "{sub}");
+        assert!(
+            String::from_utf8_lossy(&out.stdout).contains("Example:"),
+            "{sub}"
+        );
     }
 }

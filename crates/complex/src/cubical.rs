@@ -66,7 +66,9 @@ impl CubicalComplex {
             )));
         }
         if size.contains(&0) {
-            return Err(ComplexError::InvalidGrid(format!("size {size:?} has a zero extent")));
+            return Err(ComplexError::InvalidGrid(format!(
+                "size {size:?} has a zero extent"
+            )));
         }
         if !(spacing.is_finite() && spacing > 0.0) {
             return Err(ComplexError::InvalidGrid(format!(
@@ -128,7 +130,11 @@ impl CubicalComplex {
             if !p {
                 continue;
             }
-            let c = [l % kext[0], (l / kext[0]) % kext[1], l / (kext[0] * kext[1])];
+            let c = [
+                l % kext[0],
+                (l / kext[0]) % kext[1],
+                l / (kext[0] * kext[1]),
+            ];
             let k = c.iter().filter(|&&x| x % 2 == 1).count();
             index[l] = cells[k].len() as u32;
             cells[k].push(l as u32);
@@ -141,7 +147,11 @@ impl CubicalComplex {
             let mut signs = Vec::with_capacity(cells[k].len() * 2 * k);
             for &l in &cells[k] {
                 let l = l as usize;
-                let c = [l % kext[0], (l / kext[0]) % kext[1], l / (kext[0] * kext[1])];
+                let c = [
+                    l % kext[0],
+                    (l / kext[0]) % kext[1],
+                    l / (kext[0] * kext[1]),
+                ];
                 let mut j = 0;
                 for a in 0..axes {
                     if c[a] % 2 == 0 {

@@ -46,10 +46,7 @@ fn to_mesh<T: Triangulation<Vertex = Point2<f64>>>(
         faces.push(&[a, b, c]);
     }
     if faces.is_empty() {
-        return Err(ComplexError::DegenerateFace {
-            face: 0,
-            area: 0.0,
-        });
+        return Err(ComplexError::DegenerateFace { face: 0, area: 0.0 });
     }
     let positions = points.iter().map(|p| [p[0], p[1], 0.0]).collect();
     Embedded::new(SurfaceMesh::new(points.len(), &faces)?, positions)
@@ -181,7 +178,10 @@ mod tests {
     fn bad_points() {
         assert!(matches!(
             triangulate(&[[0.0, 0.0], [1.0, 0.0], [0.0, 0.0]]),
-            Err(ComplexError::RepeatedCell { first: 0, second: 2 })
+            Err(ComplexError::RepeatedCell {
+                first: 0,
+                second: 2
+            })
         ));
         assert!(matches!(
             triangulate(&[[0.0, 0.0], [1.0, 0.0], [f64::NAN, 0.0]]),

@@ -23,7 +23,9 @@ impl BinaryVolume {
     /// `data` does not hold `nx·ny·nz` values.
     pub fn new(size: [usize; 3], data: Vec<bool>) -> Result<Self, ComplexError> {
         if size.contains(&0) {
-            return Err(ComplexError::InvalidGrid(format!("volume size {size:?} has a zero extent")));
+            return Err(ComplexError::InvalidGrid(format!(
+                "volume size {size:?} has a zero extent"
+            )));
         }
         let n = size[0]
             .checked_mul(size[1])
@@ -147,7 +149,11 @@ impl Surfel {
     /// The Khalimsky coordinates of the surfel in the volume's doubled grid (voxel `p` at
     /// `2p + 1`).
     pub fn khalimsky(&self) -> [usize; 3] {
-        let mut c = [2 * self.voxel[0] + 1, 2 * self.voxel[1] + 1, 2 * self.voxel[2] + 1];
+        let mut c = [
+            2 * self.voxel[0] + 1,
+            2 * self.voxel[1] + 1,
+            2 * self.voxel[2] + 1,
+        ];
         let a = self.axis as usize;
         if self.direction > 0 {
             c[a] += 1;

@@ -56,7 +56,9 @@ pub enum ComplexError {
         dim: usize,
     },
     /// An edge is shared by more than two faces.
-    #[error("non-manifold edge ({a}, {b}): it is shared by {count} faces (faces {f0}, {f1}, {f2}, ...)")]
+    #[error(
+        "non-manifold edge ({a}, {b}): it is shared by {count} faces (faces {f0}, {f1}, {f2}, ...)"
+    )]
     NonManifoldEdge {
         /// First endpoint.
         a: u32,

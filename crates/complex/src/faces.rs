@@ -3,10 +3,16 @@
 /// Faces as vertex loops, stored flat: face `f` is `indices[offsets[f]..offsets[f+1]]`.
 ///
 /// This is the input of the surface constructors and what the mesh readers produce.
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub struct FaceList {
     offsets: Vec<usize>,
     indices: Vec<u32>,
+}
+
+impl Default for FaceList {
+    fn default() -> Self {
+        Self::new()
+    }
 }
 
 impl FaceList {

@@ -11,14 +11,20 @@ pub trait Embedding: CellComplex {
     /// The Euclidean length of edge `e` (the distance between the endpoints of ∂₁e).
     fn edge_length(&self, e: usize) -> f64 {
         let vs = self.cell_vertices(1, e);
-        dist(self.vertex_position(vs[0] as usize), self.vertex_position(vs[1] as usize))
+        dist(
+            self.vertex_position(vs[0] as usize),
+            self.vertex_position(vs[1] as usize),
+        )
     }
 
     /// The vector area ½ Σᵢ pᵢ × pᵢ₊₁ of the 2-cell `f` (its vertex loop), whose norm is the
     /// area of a planar polygon and whose direction is the normal given by the orientation.
     fn face_vector_area(&self, f: usize) -> [f64; 3] {
         let vs = self.cell_vertices(2, f);
-        let p: Vec<[f64; 3]> = vs.iter().map(|&v| self.vertex_position(v as usize)).collect();
+        let p: Vec<[f64; 3]> = vs
+            .iter()
+            .map(|&v| self.vertex_position(v as usize))
+            .collect();
         let mut a = [0.0; 3];
         // relative to the first corner, for accuracy far from the origin
         for i in 1..p.len().saturating_sub(1) {
@@ -47,7 +53,7 @@ pub trait Embedding: CellComplex {
         let mean = (0..ne).map(|e| self.edge_length(e)).sum::<f64>() / ne.max(1) as f64;
         for f in 0..self.num_cells(2) {
             let a = self.face_area(f);
-            if !(a > tol * mean * mean) {
+            if a.is_nan() || a <= tol * mean * mean {
                 return Err(ComplexError::DegenerateFace { face: f, area: a });
             }
         }

@@ -55,8 +55,7 @@ impl Incidence {
         sign: Vec<i8>,
     ) -> Result<Self, ComplexError> {
         let bad = |m: &str| Err(ComplexError::InvalidGrid(format!("incidence matrix: {m}")));
-        if col_ptr.is_empty() || col_ptr[0] != 0 || *col_ptr.last().unwrap_or(&0) != row_idx.len()
-        {
+        if col_ptr.is_empty() || col_ptr[0] != 0 || *col_ptr.last().unwrap_or(&0) != row_idx.len() {
             return bad("column pointers do not span the entries");
         }
         if row_idx.len() != sign.len() {
@@ -193,7 +192,11 @@ impl Incidence {
     /// # Panics
     /// If `x.len() != ncols()`.
     pub fn apply_i64(&self, x: &[i64]) -> Option<Vec<i64>> {
-        assert_eq!(x.len(), self.ncols(), "vector length must equal the column count");
+        assert_eq!(
+            x.len(),
+            self.ncols(),
+            "vector length must equal the column count"
+        );
         let mut y = vec![0i64; self.nrows];
         for (j, &xj) in x.iter().enumerate() {
             if xj == 0 {
@@ -211,7 +214,11 @@ impl Incidence {
     /// # Panics
     /// If `x.len() != ncols()`.
     pub fn apply_f64(&self, x: &[f64]) -> Vec<f64> {
-        assert_eq!(x.len(), self.ncols(), "vector length must equal the column count");
+        assert_eq!(
+            x.len(),
+            self.ncols(),
+            "vector length must equal the column count"
+        );
         let mut y = vec![0.0; self.nrows];
         for (j, &xj) in x.iter().enumerate() {
             for (i, s) in self.column(j) {

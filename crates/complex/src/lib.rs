@@ -44,9 +44,9 @@ mod faces;
 pub mod generators;
 mod geometry;
 mod incidence;
+pub mod io;
 mod polygonal;
 pub mod raster;
-pub mod io;
 mod simplicial;
 mod surface;
 

@@ -171,13 +171,12 @@ mod files {
     /// # Errors
     /// [`IoError::Parse`] for a corrupt or truncated file.
     pub fn decode_image(bytes: &[u8], format: image::ImageFormat) -> Result<Image, IoError> {
-        let img = image::load_from_memory_with_format(bytes, format).map_err(|e| {
-            IoError::Parse {
+        let img =
+            image::load_from_memory_with_format(bytes, format).map_err(|e| IoError::Parse {
                 format: "image",
                 line: 0,
                 message: e.to_string(),
-            }
-        })?;
+            })?;
         let (w, h) = (img.width() as usize, img.height() as usize);
         let gray = !img.color().has_color();
         let data: Vec<f64> = if gray {
@@ -232,12 +231,20 @@ mod files {
         let q = |v: f64, m: f64| (v.clamp(0.0, 1.0) * m).round();
         let dynimg = match (bits, img.channels()) {
             (8, 1) => image::DynamicImage::ImageLuma8(
-                image::GrayImage::from_raw(w, h, img.data().iter().map(|&v| q(v, 255.0) as u8).collect())
-                    .ok_or_else(|| unsupported("buffer size"))?,
+                image::GrayImage::from_raw(
+                    w,
+                    h,
+                    img.data().iter().map(|&v| q(v, 255.0) as u8).collect(),
+                )
+                .ok_or_else(|| unsupported("buffer size"))?,
             ),
             (8, _) => image::DynamicImage::ImageRgb8(
-                image::RgbImage::from_raw(w, h, img.data().iter().map(|&v| q(v, 255.0) as u8).collect())
-                    .ok_or_else(|| unsupported("buffer size"))?,
+                image::RgbImage::from_raw(
+                    w,
+                    h,
+                    img.data().iter().map(|&v| q(v, 255.0) as u8).collect(),
+                )
+                .ok_or_else(|| unsupported("buffer size"))?,
             ),
             (16, 1) => image::DynamicImage::ImageLuma16(
                 image::ImageBuffer::from_raw(
@@ -258,10 +265,12 @@ mod files {
             _ => return Err(unsupported("bit depth must be 8 or 16")),
         };
         let mut buf = std::io::Cursor::new(Vec::new());
-        dynimg.write_to(&mut buf, format).map_err(|e| IoError::Unsupported {
-            format: "image",
-            message: e.to_string(),
-        })?;
+        dynimg
+            .write_to(&mut buf, format)
+            .map_err(|e| IoError::Unsupported {
+                format: "image",
+                message: e.to_string(),
+            })?;
         let bytes = buf.into_inner();
         write_atomic(path, |w| {
             w.write_all(&bytes).map_err(|source| IoError::Io {

@@ -344,7 +344,11 @@ mod tests {
         assert_eq!(s.connected_components().count, 2);
         assert!(matches!(
             SimplicialComplex::new(3, [[0u32, 1, 3]]),
-            Err(ComplexError::IndexOutOfRange { cell: 0, vertex: 3, .. })
+            Err(ComplexError::IndexOutOfRange {
+                cell: 0,
+                vertex: 3,
+                ..
+            })
         ));
         assert!(matches!(
             SimplicialComplex::new(3, [[0u32, 1, 1]]),
@@ -352,7 +356,10 @@ mod tests {
         ));
         assert!(matches!(
             SimplicialComplex::new(3, [[0u32, 1, 2], [2, 1, 0]]),
-            Err(ComplexError::RepeatedCell { first: 0, second: 1 })
+            Err(ComplexError::RepeatedCell {
+                first: 0,
+                second: 1
+            })
         ));
         assert!(matches!(
             SimplicialComplex::new(0, Vec::<Vec<u32>>::new()),

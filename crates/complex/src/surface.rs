@@ -186,7 +186,10 @@ impl SurfaceMesh {
                         he_edge[h1] = e;
                     }
                     count => {
-                        let fs: Vec<usize> = b[i..j].iter().map(|&h| he_face[h as usize] as usize).collect();
+                        let fs: Vec<usize> = b[i..j]
+                            .iter()
+                            .map(|&h| he_face[h as usize] as usize)
+                            .collect();
                         for x in 0..fs.len() {
                             for y in x + 1..fs.len() {
                                 if same_vertex_set(faces.face(fs[x]), faces.face(fs[y])) {
@@ -587,7 +590,8 @@ impl SurfaceMesh {
             return true;
         }
         // on a non-orientable component the boundary half-edge at v may end at v
-        self.walk_vertex(v, |_, _| {}).is_some_and(|(_, closed)| !closed)
+        self.walk_vertex(v, |_, _| {})
+            .is_some_and(|(_, closed)| !closed)
     }
 
     /// The vertices no face uses.
@@ -601,7 +605,12 @@ impl SurfaceMesh {
     /// `entry0`, calling `visit(face, neighbour)` with each face and the neighbour across the
     /// edge it is left by. Returns the last exit half-edge if the walk stopped at the boundary,
     /// `None` if it closed up.
-    fn walk_from(&self, v: usize, entry0: usize, mut visit: impl FnMut(usize, u32)) -> Option<usize> {
+    fn walk_from(
+        &self,
+        v: usize,
+        entry0: usize,
+        mut visit: impl FnMut(usize, u32),
+    ) -> Option<usize> {
         let mut entry = entry0;
         for _ in 0..=self.num_halfedges() {
             let f = self.he_face[entry] as usize;
