@@ -1,7 +1,7 @@
 //! The built-in inputs, so that every command runs without files.
 
 use stokes_complex::generators;
-use stokes_complex::io::MeshData;
+use stokes_complex::io::{GrayVolume, MeshData};
 
 /// Names accepted by `--builtin`.
 pub const NAMES: &[&str] = &[
@@ -14,7 +14,20 @@ pub const NAMES: &[&str] = &[
     "annulus",
     "genus2",
     "cube-tets",
+    "voxel-ball",
+    "voxel-torus",
 ];
+
+/// The built-in volume called `name`, if it is one.
+pub fn volume(name: &str) -> crate::CliResult<Option<GrayVolume>> {
+    Ok(match name {
+        "voxel-ball" => Some(GrayVolume::from_binary(&generators::voxel_ball(24, 0.8)?)),
+        "voxel-torus" => Some(GrayVolume::from_binary(&generators::voxel_torus(
+            32, 0.6, 0.25,
+        )?)),
+        _ => None,
+    })
+}
 
 /// The built-in mesh called `name`.
 pub fn mesh(name: &str) -> crate::CliResult<MeshData> {

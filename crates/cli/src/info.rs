@@ -16,6 +16,10 @@ pub struct InfoArgs {
     /// Print one JSON object on stdout instead of text.
     #[arg(long)]
     json: bool,
+    /// Also write a picture of the complex (a shaded view; images as their pixel grid,
+    /// volumes as their digital surface, tetrahedral meshes as their boundary).
+    #[arg(long, value_name = "FILE.png")]
+    png: Option<std::path::PathBuf>,
 }
 
 /// At most this many offending elements are listed per kind of problem.
@@ -164,12 +168,57 @@ pub fn run(a: &InfoArgs) -> crate::CliResult<()> {
         }
     };
     report.insert("input".into(), json!(name));
+    if let Some(path) = &a.png {
+        let (mesh, colors) = picture_mesh(&input, a.input.threshold)?;
+        let img = crate::render::render(&mesh, colors.as_deref(), &crate::render::Style::default());
+        stokes_complex::raster::write_image(path, &img, 8)?;
+        eprintln!("wrote {}", path.display());
+    }
     if a.json {
         println!("{}", Value::Object(report));
     } else {
         print_text(&report, "");
     }
     Ok(())
+}
+
+/// The surface to draw for an input, with optional face colours.
+type Picture = (MeshData, Option<Vec<[f64; 3]>>);
+
+fn picture_mesh(input: &Input, threshold: u8) -> crate::CliResult<Picture> {
+    Ok(match input {
+        Input::Mesh(mesh, _) if mesh.tets.is_empty() => (mesh.clone(), None),
+        Input::Mesh(mesh, _) => {
+            let c = mesh.to_simplicial()?;
+            let mut faces = stokes_complex::FaceList::new();
+            let d3 = c.boundary(3)?;
+            let cob = d3.transpose();
+            for f in c.boundary_facets() {
+                let mut vs = c.cell_vertices(2, f);
+                // orient outward: the boundary facet's sign in its tetrahedron
+                if cob.column(f).next().is_some_and(|(_, s)| s < 0) {
+                    vs.swap(0, 1);
+                }
+                faces.push(&vs);
+            }
+            (MeshData::new(mesh.positions.clone(), faces), None)
+        }
+        Input::Image(img, _) => {
+            let g = img.grid(1.0)?;
+            let colors = (0..img.width() * img.height())
+                .map(|p| {
+                    let c = img.channels();
+                    std::array::from_fn(|k| img.data()[p * c + k.min(c - 1)])
+                })
+                .collect();
+            (MeshData::from_surface(&g), Some(colors))
+        }
+        Input::Volume(vol, _) => {
+            let bin = vol.threshold(threshold);
+            let s = DigitalSurface::new(&bin, vol.spacing, Adjacency::Object6)?;
+            (MeshData::from_surface(&s), None)
+        }
+    })
 }
 
 fn print_text(m: &serde_json::Map<String, Value>, indent: &str) {

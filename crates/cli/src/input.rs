@@ -18,7 +18,7 @@ pub struct InputArgs {
     #[arg(long, value_name = "FILE|DIR", group = "input")]
     pub volume: Option<PathBuf>,
     /// A built-in input (torus, sphere, klein-bottle, projective-plane, mobius, disk,
-    /// annulus, genus2, cube-tets); the default when no file is given is the torus.
+    /// annulus, genus2, cube-tets, voxel-ball, voxel-torus); the default when no file is given is the torus.
     #[arg(long, value_name = "NAME", group = "input")]
     pub builtin: Option<String>,
     /// For volumes: voxels with a value above this threshold (0–255) are set.
@@ -57,6 +57,9 @@ impl InputArgs {
             return Ok(Input::Volume(v, p.display().to_string()));
         }
         let name = self.builtin.as_deref().unwrap_or("torus");
+        if let Some(v) = crate::builtin::volume(name)? {
+            return Ok(Input::Volume(v, format!("built-in {name}")));
+        }
         Ok(Input::Mesh(
             crate::builtin::mesh(name)?,
             format!("built-in {name}"),

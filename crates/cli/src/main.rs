@@ -12,6 +12,7 @@ mod builtin;
 mod convert;
 mod info;
 mod input;
+mod render;
 
 /// Discrete exterior calculus on cell complexes.
 #[derive(Parser)]
@@ -26,7 +27,7 @@ enum Command {
     /// Print cell counts, Euler characteristic, orientability, components and boundary loops.
     #[command(after_help = "Example: stokes info --mesh bunny.obj --json\n\
         Example: stokes info              (the built-in torus)\n\
-        Example: stokes info --builtin klein-bottle")]
+        Example: stokes info --builtin klein-bottle --png klein.png")]
     Info(info::InfoArgs),
     /// Convert a mesh between OBJ, PLY, OFF and MEDIT .mesh (by extension).
     #[command(after_help = "Example: stokes convert --mesh bunny.obj --out bunny.ply")]

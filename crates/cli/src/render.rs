@@ -1,0 +1,231 @@
+//! A small software renderer: meshes to PNG pictures with a fixed camera that frames the
+//! object, two-sided Lambert shading and the polygon edges drawn on top.
+
+use stokes_complex::Image;
+use stokes_complex::io::MeshData;
+
+/// How to draw a mesh.
+pub struct Style {
+    /// Picture width in pixels.
+    pub width: usize,
+    /// Picture height in pixels.
+    pub height: usize,
+    /// Draw polygon edges.
+    pub edges: bool,
+}
+
+impl Default for Style {
+    fn default() -> Self {
+        Style {
+            width: 800,
+            height: 600,
+            edges: true,
+        }
+    }
+}
+
+type V3 = [f64; 3];
+fn sub(a: V3, b: V3) -> V3 {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+fn dot(a: V3, b: V3) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+fn cross(a: V3, b: V3) -> V3 {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+fn unit(a: V3) -> V3 {
+    let n = dot(a, a).sqrt();
+    if n > 0.0 {
+        [a[0] / n, a[1] / n, a[2] / n]
+    } else {
+        a
+    }
+}
+
+/// Renders the faces of `mesh` (a surface; tetrahedral meshes draw their boundary faces if
+/// given as faces) with one colour per face (RGB in [0, 1]); `None` paints them all blue.
+pub fn render(mesh: &MeshData, face_colors: Option<&[[f64; 3]]>, style: &Style) -> Image {
+    let (w, h) = (style.width, style.height);
+    let mut rgb = vec![1.0f64; w * h * 3];
+    let mut depth = vec![f64::INFINITY; w * h];
+    let p = &mesh.positions;
+    if p.is_empty() || mesh.faces.is_empty() {
+        return Image::new(w, h, 3, rgb).expect("valid size");
+    }
+    // camera: a three-quarter view of the bounding box
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for q in mesh.faces.indices().iter().map(|&v| p[v as usize]) {
+        for a in 0..3 {
+            lo[a] = lo[a].min(q[a]);
+            hi[a] = hi[a].max(q[a]);
+        }
+    }
+    let center = [
+        0.5 * (lo[0] + hi[0]),
+        0.5 * (lo[1] + hi[1]),
+        0.5 * (lo[2] + hi[2]),
+    ];
+    let radius = (0.5 * dot(sub(hi, lo), sub(hi, lo)).sqrt()).max(1e-12);
+    let flat = hi[2] - lo[2] < 1e-9 * radius;
+    let view_dir = if flat {
+        [0.0, 0.0, 1.0]
+    } else {
+        unit([0.9, -1.4, 1.0])
+    };
+    let up0 = if flat {
+        [0.0, 1.0, 0.0]
+    } else {
+        [0.0, 0.0, 1.0]
+    };
+    let right = unit(cross(up0, view_dir));
+    let up = cross(view_dir, right);
+    let dist = 3.2 * radius;
+    let eye = [
+        center[0] + dist * view_dir[0],
+        center[1] + dist * view_dir[1],
+        center[2] + dist * view_dir[2],
+    ];
+    let focal = 0.5 * w.min(h) as f64 / (radius / dist.max(1e-12) * 0.95);
+    let project = |q: V3| -> V3 {
+        let d = sub(q, eye);
+        let z = -dot(d, view_dir);
+        let s = focal / z.max(1e-12);
+        [
+            0.5 * w as f64 + s * dot(d, right),
+            0.5 * h as f64 - s * dot(d, up),
+            z,
+        ]
+    };
+    let light = unit([
+        0.3 * right[0] + 0.5 * up[0] + view_dir[0],
+        0.3 * right[1] + 0.5 * up[1] + view_dir[1],
+        0.3 * right[2] + 0.5 * up[2] + view_dir[2],
+    ]);
+    let screen: Vec<V3> = p.iter().map(|&q| project(q)).collect();
+    let edge_px = 0.9;
+    for (f, face) in mesh.faces.iter().enumerate() {
+        let base = face_colors
+            .and_then(|c| c.get(f).copied())
+            .unwrap_or([0.35, 0.55, 0.85]);
+        // normal of the polygon (Newell) for shading, two-sided
+        let mut n = [0.0; 3];
+        for i in 0..face.len() {
+            let (a, b) = (p[face[i] as usize], p[face[(i + 1) % face.len()] as usize]);
+            n[0] += (a[1] - b[1]) * (a[2] + b[2]);
+            n[1] += (a[2] - b[2]) * (a[0] + b[0]);
+            n[2] += (a[0] - b[0]) * (a[1] + b[1]);
+        }
+        let shade = 0.3 + 0.7 * dot(unit(n), light).abs();
+        let color = base.map(|c| (c * shade).min(1.0));
+        for t in 1..face.len() - 1 {
+            let tri = [face[0], face[t], face[t + 1]].map(|v| screen[v as usize]);
+            // which triangle edges are polygon edges: (0,1) if t == 1, (1,2) always, (2,0) if last
+            let real = [t == 1, true, t + 2 == face.len()];
+            raster_triangle(
+                &tri,
+                real,
+                color,
+                edge_px,
+                style.edges,
+                w,
+                h,
+                &mut rgb,
+                &mut depth,
+            );
+        }
+    }
+    Image::new(w, h, 3, rgb).expect("valid size")
+}
+
+#[allow(clippy::too_many_arguments)]
+fn raster_triangle(
+    t: &[V3; 3],
+    real: [bool; 3],
+    color: V3,
+    edge_px: f64,
+    edges: bool,
+    w: usize,
+    h: usize,
+    rgb: &mut [f64],
+    depth: &mut [f64],
+) {
+    let area =
+        (t[1][0] - t[0][0]) * (t[2][1] - t[0][1]) - (t[2][0] - t[0][0]) * (t[1][1] - t[0][1]);
+    if area.abs() < 1e-12 || t.iter().any(|v| v[2] <= 0.0) {
+        return;
+    }
+    let x0 = t
+        .iter()
+        .map(|v| v[0])
+        .fold(f64::INFINITY, f64::min)
+        .floor()
+        .max(0.0) as usize;
+    let x1 = t
+        .iter()
+        .map(|v| v[0])
+        .fold(f64::NEG_INFINITY, f64::max)
+        .ceil()
+        .min(w as f64 - 1.0);
+    let y0 = t
+        .iter()
+        .map(|v| v[1])
+        .fold(f64::INFINITY, f64::min)
+        .floor()
+        .max(0.0) as usize;
+    let y1 = t
+        .iter()
+        .map(|v| v[1])
+        .fold(f64::NEG_INFINITY, f64::max)
+        .ceil()
+        .min(h as f64 - 1.0);
+    if x1 < 0.0 || y1 < 0.0 {
+        return;
+    }
+    // pixel distance to each edge line, for the wireframe
+    let edge_len = |i: usize| {
+        let (a, b) = (t[(i + 1) % 3], t[(i + 2) % 3]);
+        ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2))
+            .sqrt()
+            .max(1e-12)
+    };
+    let lens = [edge_len(0), edge_len(1), edge_len(2)];
+    for y in y0..=y1 as usize {
+        for x in x0..=x1 as usize {
+            let (px, py) = (x as f64 + 0.5, y as f64 + 0.5);
+            let e = |a: &V3, b: &V3| (b[0] - a[0]) * (py - a[1]) - (b[1] - a[1]) * (px - a[0]);
+            let l = [
+                e(&t[1], &t[2]) / area,
+                e(&t[2], &t[0]) / area,
+                e(&t[0], &t[1]) / area,
+            ];
+            if l.iter().any(|&v| v < -1e-9) {
+                continue;
+            }
+            let z = l[0] * t[0][2] + l[1] * t[1][2] + l[2] * t[2][2];
+            let i = x + w * y;
+            if z >= depth[i] {
+                continue;
+            }
+            depth[i] = z;
+            // barycentric l[k] is zero on the edge opposite vertex k: (k+1, k+2)
+            let mut c = color;
+            if edges {
+                for k in 0..3 {
+                    let edge_index = (k + 1) % 3; // triangle edge (k+1 → k+2) in `real` order
+                    let is_real = real[edge_index];
+                    let d = l[k] * area.abs() / lens[k];
+                    if is_real && d < edge_px {
+                        c = c.map(|v| v * 0.35);
+                    }
+                }
+            }
+            rgb[3 * i..3 * i + 3].copy_from_slice(&c);
+        }
+    }
+}
