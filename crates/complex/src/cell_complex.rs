@@ -45,6 +45,12 @@ pub trait CellComplex {
     /// If the cell does not exist.
     fn cell_vertices(&self, k: usize, i: usize) -> Vec<u32>;
 
+    /// The shape of the cells: simplices, cubes or general polygons. Geometry (Hodge stars,
+    /// dual cells) depends on it; topology does not.
+    fn cell_shape(&self) -> CellShape {
+        CellShape::Simplex
+    }
+
     /// The cell counts (n₀, n₁, …, nₙ).
     fn cell_counts(&self) -> Vec<usize> {
         (0..=self.dim()).map(|k| self.num_cells(k)).collect()
@@ -305,6 +311,17 @@ fn self_component(o: &Orientation, cob: &Incidence, e: usize) -> u32 {
         .unwrap_or(u32::MAX)
 }
 
+/// The shape of the cells of a complex.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CellShape {
+    /// Every k-cell is a k-simplex given by k+1 vertices.
+    Simplex,
+    /// Every k-cell is a k-cube (pixels, voxels, surfels).
+    Cube,
+    /// 2-cells are general polygons (at least one is not a triangle).
+    Polygon,
+}
+
 /// Connected components of a complex.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Components {
@@ -365,4 +382,22 @@ pub fn check_boundary_of_boundary<C: CellComplex + ?Sized>(c: &C) -> Result<(), 
         }
     }
     Ok(())
+}
+
+impl<T: CellComplex + ?Sized> CellComplex for &T {
+    fn dim(&self) -> usize {
+        (**self).dim()
+    }
+    fn num_cells(&self, k: usize) -> usize {
+        (**self).num_cells(k)
+    }
+    fn boundary(&self, k: usize) -> Result<&Incidence, ComplexError> {
+        (**self).boundary(k)
+    }
+    fn cell_vertices(&self, k: usize, i: usize) -> Vec<u32> {
+        (**self).cell_vertices(k, i)
+    }
+    fn cell_shape(&self) -> CellShape {
+        (**self).cell_shape()
+    }
 }

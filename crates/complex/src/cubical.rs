@@ -254,6 +254,10 @@ impl CubicalComplex {
 }
 
 impl CellComplex for CubicalComplex {
+    fn cell_shape(&self) -> crate::CellShape {
+        crate::CellShape::Cube
+    }
+
     fn dim(&self) -> usize {
         self.axes
     }

@@ -379,6 +379,10 @@ impl DigitalSurface {
 }
 
 impl CellComplex for DigitalSurface {
+    fn cell_shape(&self) -> crate::CellShape {
+        crate::CellShape::Cube
+    }
+
     fn dim(&self) -> usize {
         2
     }

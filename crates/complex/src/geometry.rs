@@ -169,6 +169,9 @@ impl<C> std::ops::Deref for Embedded<C> {
 }
 
 impl<C: CellComplex> CellComplex for Embedded<C> {
+    fn cell_shape(&self) -> crate::CellShape {
+        self.complex.cell_shape()
+    }
     fn dim(&self) -> usize {
         self.complex.dim()
     }
@@ -242,5 +245,11 @@ impl EdgeLengths {
     /// The lengths, by edge.
     pub fn as_slice(&self) -> &[f64] {
         &self.lengths
+    }
+}
+
+impl<T: Embedding + ?Sized> Embedding for &T {
+    fn vertex_position(&self, v: usize) -> [f64; 3] {
+        (**self).vertex_position(v)
     }
 }

@@ -51,7 +51,7 @@ mod simplicial;
 mod surface;
 
 pub use cell_complex::{
-    BoundaryLoop, CellComplex, Components, Orientation, check_boundary_of_boundary,
+    BoundaryLoop, CellComplex, CellShape, Components, Orientation, check_boundary_of_boundary,
 };
 pub use cubical::CubicalComplex;
 pub use digital::{Adjacency, BinaryVolume, DigitalSurface, Surfel};

@@ -119,6 +119,14 @@ impl PolygonComplex {
 }
 
 impl CellComplex for PolygonComplex {
+    fn cell_shape(&self) -> crate::CellShape {
+        if self.faces.all_triangles() {
+            crate::CellShape::Simplex
+        } else {
+            crate::CellShape::Polygon
+        }
+    }
+
     fn dim(&self) -> usize {
         2
     }

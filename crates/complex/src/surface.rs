@@ -687,6 +687,14 @@ impl SurfaceMesh {
 }
 
 impl CellComplex for SurfaceMesh {
+    fn cell_shape(&self) -> crate::CellShape {
+        if self.is_triangle_mesh() {
+            crate::CellShape::Simplex
+        } else {
+            crate::CellShape::Polygon
+        }
+    }
+
     fn dim(&self) -> usize {
         2
     }

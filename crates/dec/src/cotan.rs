@@ -1,0 +1,1028 @@
+//! Fast assembly of the cotangent Laplacian and the mass matrices of a triangle mesh, straight
+//! from an index list (no connectivity structure is built).
+//!
+//! # Conventions
+//!
+//! * [`CotanMatrices::laplacian`] is the *positive semidefinite* stiffness matrix
+//!   `L = d₀ᵀ ⋆₁ d₀`: for an edge `ij`, `L_ij = −½(cot α_ij + cot β_ij)` (one cotangent on a
+//!   boundary edge, or as many as there are triangles on a non-manifold edge) and
+//!   `L_ii = −Σ_j L_ij`. libigl's `cotmatrix` is `−L`.
+//! * Negative cotangents (obtuse angles, non-Delaunay meshes) are **kept**: off-diagonal
+//!   entries of `L` may then be positive and the circumcentric dual areas negative. Nothing is
+//!   clamped or flipped; that is the honest DEC operator of the given mesh.
+//! * The pattern of `L` is exactly the edge graph plus the diagonal: an edge whose cotangents
+//!   cancel keeps an explicit zero (and an isolated vertex keeps a zero diagonal entry).
+//!
+//! # Algorithm
+//!
+//! Everything is `O(#triangles + #vertices)`; there is no global triplet sort.
+//!
+//! 1. Validate the indices and count, per vertex `c`, the triangle edges `{c, r}` with
+//!    `c < r` (three per triangle, counted at their smaller end).
+//! 2. Prefix sums give bucket ends; one pass over the triangles computes the cotangents (one
+//!    cross product per triangle), the three masses and the diagonal, and scatters each
+//!    edge's `(larger end, ½ cot)` into the bucket of its smaller end (counting sort).
+//! 3. Each bucket (about six entries on a regular mesh) is insertion-sorted by row and its
+//!    duplicates (the two triangles of an interior edge) are merged, compacting the strictly
+//!    lower triangle of `L` in place and counting the upper entries of every column.
+//! 4. One pass over the columns in increasing order writes the final CSC arrays: the diagonal
+//!    and the lower part of each column where they belong, and each lower entry a second time
+//!    as the upper entry of its row's column. Because the columns are visited in increasing
+//!    order, the upper parts come out sorted without any further sort.
+//!
+//! The scratch memory is about 12 bytes per triangle (a `u32` row and an `f64` value per
+//! triangle edge) on top of the output.
+
+use crate::DecError;
+use faer::sparse::{SparseColMat, SymbolicSparseColMat};
+use stokes_complex::ComplexError;
+
+/// The cotangent stiffness matrix and mass matrices of a triangle mesh, assembled straight
+/// from an index list.
+#[derive(Clone, Debug)]
+pub struct CotanMatrices {
+    /// `L = d₀ᵀ ⋆₁ d₀`, the positive semidefinite cotangent Laplacian (stiffness matrix):
+    /// `L_ij = −½(cot α_ij + cot β_ij)` for an edge `ij` (one cotangent on a boundary edge),
+    /// `L_ii = −Σ_j L_ij`. libigl's `cotmatrix` is `−L`.
+    ///
+    /// Full symmetric CSC storage, columns sorted, one entry per vertex pair that shares an
+    /// edge plus the diagonal (explicit zeros from cancelling cotangents are kept, so the
+    /// pattern is the edge graph). The stored matrix is exactly symmetric: both copies of an
+    /// off-diagonal entry are the same floating-point number.
+    pub laplacian: SparseColMat<usize, f64>,
+    /// Lumped barycentric mass: `M_ii = Σ_{t∋i} |t|/3`.
+    pub mass_barycentric: Vec<f64>,
+    /// Mixed Voronoi mass (Meyer, Desbrun, Schröder, Barr 2003; libigl
+    /// `MASSMATRIX_TYPE_VORONOI`): per triangle, if it is non-obtuse, the Voronoi areas
+    /// `(1/8)(|e_ij|² cot θ_k + |e_ik|² cot θ_j)`; if it is obtuse at a vertex, that vertex gets
+    /// `|t|/2` and the other two `|t|/4`. Always positive.
+    pub mass_voronoi: Vec<f64>,
+    /// Circumcentric dual area `⋆₀`: the signed Voronoi areas
+    /// `(1/8) Σ (|e_ij|² cot θ_k + |e_ik|² cot θ_j)` over the triangles at `i`, negative
+    /// contributions of obtuse triangles kept. Sums to the total area like the other two.
+    pub mass_circumcentric: Vec<f64>,
+}
+
+/// What one triangle contributes, computed from positions or from edge lengths. Index `i`
+/// refers to corner `i` (`sq[i]`: squared length of the edge opposite corner `i`).
+#[derive(Clone, Copy, Debug)]
+struct TriangleGeometry {
+    cot: [f64; 3],
+    sq: [f64; 3],
+    area: f64,
+}
+
+/// `true` when the area is too small for the cotangents to mean anything (or is NaN).
+#[inline(always)]
+fn is_degenerate(area: f64, max_sq: f64) -> bool {
+    // `!(a > b)` rather than `a <= b` so that NaN counts as degenerate.
+    !(area > 1e-14 * max_sq) || !area.is_finite()
+}
+
+#[inline(always)]
+fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+#[inline(always)]
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+#[inline(always)]
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+/// The geometry of a triangle from its corner positions. `None` if it is degenerate or not
+/// finite (the caller finds out which).
+#[inline(always)]
+fn extrinsic_geometry(p: [[f64; 3]; 3]) -> Option<TriangleGeometry> {
+    // e[i] is the edge opposite corner i, oriented around the triangle.
+    let e0 = sub(p[2], p[1]);
+    let e1 = sub(p[0], p[2]);
+    let e2 = sub(p[1], p[0]);
+    let sq = [dot(e0, e0), dot(e1, e1), dot(e2, e2)];
+    // |u × v| is twice the area whichever corner's pair of edges is used, so one cross product
+    // serves all three corners: cot θ_i = (u·v)/|u×v| with u, v the edges leaving corner i.
+    let twice_area = {
+        let c = cross(e1, e2);
+        dot(c, c).sqrt()
+    };
+    let area = 0.5 * twice_area;
+    if is_degenerate(area, sq[0].max(sq[1]).max(sq[2])) {
+        return None;
+    }
+    let inv = 1.0 / twice_area;
+    // At corner 0 the edges leaving it are e2 and −e1, so u·v = −e1·e2; likewise cyclically.
+    Some(TriangleGeometry {
+        cot: [-dot(e1, e2) * inv, -dot(e2, e0) * inv, -dot(e0, e1) * inv],
+        sq,
+        area,
+    })
+}
+
+/// Why an intrinsic triangle was rejected.
+enum IntrinsicFailure {
+    NonFinite,
+    Invalid,
+    Degenerate(f64),
+}
+
+/// The geometry of a triangle from the lengths of the edges opposite its corners.
+#[inline(always)]
+fn intrinsic_geometry(l: [f64; 3]) -> Result<TriangleGeometry, IntrinsicFailure> {
+    if !(l[0].is_finite() && l[1].is_finite() && l[2].is_finite()) {
+        return Err(IntrinsicFailure::NonFinite);
+    }
+    // Heron's formula in Kahan's numerically stable form: a ≥ b ≥ c.
+    let (mut a, mut b, mut c) = (l[0], l[1], l[2]);
+    if a < b {
+        std::mem::swap(&mut a, &mut b);
+    }
+    if b < c {
+        std::mem::swap(&mut b, &mut c);
+    }
+    if a < b {
+        std::mem::swap(&mut a, &mut b);
+    }
+    // c − (a − b) < 0 is exactly a strict violation of a ≤ b + c.
+    let slack = c - (a - b);
+    if !(c > 0.0) || slack < 0.0 {
+        return Err(IntrinsicFailure::Invalid);
+    }
+    let product = (a + (b + c)) * slack * (c + (a - b)) * (a + (b - c));
+    let area = 0.25 * product.sqrt();
+    if is_degenerate(area, a * a) {
+        return Err(IntrinsicFailure::Degenerate(area));
+    }
+    let sq = [l[0] * l[0], l[1] * l[1], l[2] * l[2]];
+    let inv = 0.25 / area;
+    Ok(TriangleGeometry {
+        cot: [
+            (sq[1] + sq[2] - sq[0]) * inv,
+            (sq[2] + sq[0] - sq[1]) * inv,
+            (sq[0] + sq[1] - sq[2]) * inv,
+        ],
+        sq,
+        area,
+    })
+}
+
+/// Assembles the cotangent Laplacian and the three lumped mass matrices of a triangle mesh
+/// in `R³` given by its vertex positions and an index list.
+///
+/// The mesh need not be manifold, oriented or connected: every triangle contributes its
+/// cotangents to its three edges wherever they are. Vertices used by no triangle get a zero
+/// row and column (with an explicit zero diagonal entry) and zero masses. Cotangents are
+/// `cot θ = (u·v)/|u×v|` with `u`, `v` the two edge vectors leaving the corner; negative
+/// cotangents (obtuse angles) are kept.
+///
+/// Runs in `O(#triangles + n_vertices)` time with about 12 bytes of scratch per triangle on
+/// top of the output.
+///
+/// # Errors
+/// * [`DecError::LengthMismatch`] if `positions.len() != n_vertices`.
+/// * [`DecError::Complex`] with [`ComplexError::IndexOutOfRange`] for an index
+///   `≥ n_vertices`, or [`ComplexError::RepeatedVertex`] for a triangle that lists a vertex
+///   twice (the first bad triangle in input order).
+/// * [`DecError::NonFinite`] (`what: "positions"`, the vertex) for a NaN or infinite
+///   coordinate of a vertex that a triangle uses.
+/// * [`DecError::DegenerateCell`] (`k: 2`, the triangle, its area) for a triangle whose area
+///   is at most `1e-14` times its largest squared edge length.
+pub fn assemble(
+    n_vertices: usize,
+    positions: &[[f64; 3]],
+    triangles: &[[u32; 3]],
+) -> Result<CotanMatrices, DecError> {
+    if positions.len() != n_vertices {
+        return Err(DecError::LengthMismatch {
+            what: "positions",
+            expected: n_vertices,
+            got: positions.len(),
+        });
+    }
+    assemble_with(n_vertices, triangles, |t, tri| {
+        let p = [
+            positions[tri[0] as usize],
+            positions[tri[1] as usize],
+            positions[tri[2] as usize],
+        ];
+        extrinsic_geometry(p).ok_or_else(|| {
+            for &v in &tri {
+                let x = positions[v as usize];
+                if !(x[0].is_finite() && x[1].is_finite() && x[2].is_finite()) {
+                    return DecError::NonFinite {
+                        what: "positions",
+                        index: v as usize,
+                    };
+                }
+            }
+            let e1 = sub(p[0], p[2]);
+            let e2 = sub(p[1], p[0]);
+            let c = cross(e1, e2);
+            DecError::DegenerateCell {
+                k: 2,
+                cell: t,
+                volume: 0.5 * dot(c, c).sqrt(),
+            }
+        })
+    })
+}
+
+/// The same as [`assemble`] from edge lengths instead of positions (the intrinsic cotangent
+/// Laplacian): `corner_opposite_lengths[t][i]` is the length of the edge of triangle `t`
+/// opposite its corner `i`.
+///
+/// Each triangle's contributions use its own three lengths; that two triangles agree on the
+/// length of a shared edge is not checked. Cotangents are
+/// `cot θ_i = (l_j² + l_k² − l_i²)/(4·area)` with the area from Heron's formula in Kahan's
+/// stable sorted form; negative cotangents are kept.
+///
+/// # Errors
+/// * [`DecError::LengthMismatch`] if `corner_opposite_lengths.len() != triangles.len()`.
+/// * [`DecError::Complex`] for a bad index or a repeated vertex, as in [`assemble`].
+/// * [`DecError::NonFinite`] (`what: "corner_opposite_lengths"`, the triangle) for a NaN or
+///   infinite length.
+/// * [`DecError::InvalidMetric`] (`dim: 2`) for lengths that are not positive or that
+///   violate the triangle inequality strictly.
+/// * [`DecError::DegenerateCell`] (`k: 2`) for a triangle whose area is at most `1e-14` times
+///   its largest squared edge length (equality in the triangle inequality included).
+pub fn assemble_intrinsic(
+    n_vertices: usize,
+    triangles: &[[u32; 3]],
+    corner_opposite_lengths: &[[f64; 3]],
+) -> Result<CotanMatrices, DecError> {
+    if corner_opposite_lengths.len() != triangles.len() {
+        return Err(DecError::LengthMismatch {
+            what: "corner_opposite_lengths",
+            expected: triangles.len(),
+            got: corner_opposite_lengths.len(),
+        });
+    }
+    assemble_with(n_vertices, triangles, |t, _| {
+        intrinsic_geometry(corner_opposite_lengths[t]).map_err(|f| match f {
+            IntrinsicFailure::NonFinite => DecError::NonFinite {
+                what: "corner_opposite_lengths",
+                index: t,
+            },
+            IntrinsicFailure::Invalid => DecError::InvalidMetric { simplex: t, dim: 2 },
+            IntrinsicFailure::Degenerate(area) => DecError::DegenerateCell {
+                k: 2,
+                cell: t,
+                volume: area,
+            },
+        })
+    })
+}
+
+/// Checks every index and counts, per vertex, the triangle edges at which it is the smaller
+/// end. Returns the counts.
+fn validate_and_count(n_vertices: usize, triangles: &[[u32; 3]]) -> Result<Vec<usize>, DecError> {
+    let mut count = vec![0usize; n_vertices + 1];
+    for (t, tri) in triangles.iter().enumerate() {
+        let [a, b, c] = *tri;
+        // One combined test on the fast path; the slow path finds the culprit.
+        let max = a.max(b).max(c) as usize;
+        if max >= n_vertices || a == b || b == c || a == c {
+            return Err(triangle_error(n_vertices, t, *tri));
+        }
+        count[a.min(b) as usize] += 1;
+        count[b.min(c) as usize] += 1;
+        count[c.min(a) as usize] += 1;
+    }
+    Ok(count)
+}
+
+#[cold]
+fn triangle_error(n_vertices: usize, t: usize, tri: [u32; 3]) -> DecError {
+    for &v in &tri {
+        if v as usize >= n_vertices {
+            return ComplexError::IndexOutOfRange {
+                cell: t,
+                vertex: u64::from(v),
+                n_vertices,
+            }
+            .into();
+        }
+    }
+    let vertex = if tri[0] == tri[1] || tri[0] == tri[2] {
+        tri[0]
+    } else {
+        tri[1]
+    };
+    ComplexError::RepeatedVertex { cell: t, vertex }.into()
+}
+
+/// Per-vertex accumulators, kept together so that a triangle touches one cache line per
+/// corner: the Laplacian diagonal and the three masses.
+#[derive(Clone, Copy, Default)]
+struct VertexSums {
+    diagonal: f64,
+    barycentric: f64,
+    voronoi: f64,
+    circumcentric: f64,
+}
+
+/// The shared pipeline; `geometry(t, triangle)` computes (and validates) one triangle.
+#[inline(always)]
+fn assemble_with<G>(
+    n_vertices: usize,
+    triangles: &[[u32; 3]],
+    mut geometry: G,
+) -> Result<CotanMatrices, DecError>
+where
+    G: FnMut(usize, [u32; 3]) -> Result<TriangleGeometry, DecError>,
+{
+    let n = n_vertices;
+    let n_slots = 3 * triangles.len();
+
+    // 1. Counts per smaller end, turned into bucket ends by an inclusive prefix sum. The
+    //    scatter below decrements them, leaving bucket starts behind.
+    let mut bucket = validate_and_count(n, triangles)?;
+    let mut running = 0usize;
+    for b in bucket.iter_mut() {
+        running += *b;
+        *b = running;
+    }
+    debug_assert_eq!(running, n_slots);
+
+    // 2. Geometry, masses, diagonal, and the scatter of the strictly lower triangle.
+    let mut rows = vec![0u32; n_slots];
+    let mut vals = vec![0f64; n_slots];
+    let mut sums = vec![VertexSums::default(); n];
+    for (t, &tri) in triangles.iter().enumerate() {
+        let g = geometry(t, tri)?;
+        let third = g.area * (1.0 / 3.0);
+        let half = 0.5 * g.area;
+        let quarter = 0.25 * g.area;
+        let obtuse = g.cot[0] < 0.0 || g.cot[1] < 0.0 || g.cot[2] < 0.0;
+        for i in 0..3 {
+            let j = (i + 1) % 3;
+            let k = (i + 2) % 3;
+            // Edge (tri[j], tri[k]) is opposite corner i.
+            let w = 0.5 * g.cot[i];
+            let (vj, vk) = (tri[j], tri[k]);
+            let (lo, hi) = if vj < vk { (vj, vk) } else { (vk, vj) };
+            let slot = bucket[lo as usize] - 1;
+            bucket[lo as usize] = slot;
+            rows[slot] = hi;
+            vals[slot] = w;
+
+            let circ = 0.125 * (g.sq[k] * g.cot[k] + g.sq[j] * g.cot[j]);
+            let voronoi = if !obtuse {
+                circ
+            } else if g.cot[i] < 0.0 {
+                half
+            } else {
+                quarter
+            };
+            let s = &mut sums[tri[i] as usize];
+            s.diagonal += 0.5 * (g.cot[j] + g.cot[k]);
+            s.barycentric += third;
+            s.voronoi += voronoi;
+            s.circumcentric += circ;
+        }
+    }
+
+    // 3. Sort each bucket by row, merge duplicates, compact in place; count upper entries.
+    //    `bucket[c]` becomes the start of column c's compacted lower part.
+    let mut upper = vec![0usize; n + 1];
+    let mut write = 0usize;
+    let mut long_bucket = Vec::new();
+    for c in 0..n {
+        let (start, end) = (bucket[c], bucket[c + 1]);
+        bucket[c] = write;
+        sort_bucket(&mut rows[start..end], &mut vals[start..end], &mut long_bucket);
+        let mut k = start;
+        while k < end {
+            let row = rows[k];
+            let mut acc = vals[k];
+            k += 1;
+            while k < end && rows[k] == row {
+                acc += vals[k];
+                k += 1;
+            }
+            rows[write] = row;
+            vals[write] = acc;
+            write += 1;
+            upper[row as usize] += 1;
+        }
+    }
+    bucket[n] = write;
+    let n_lower = write;
+
+    // 4. Column pointers, then the final arrays in one pass over the columns.
+    let nnz = n + 2 * n_lower;
+    let mut col_ptr = vec![0usize; n + 1];
+    let mut running = 0usize;
+    for c in 0..n {
+        let len = upper[c] + 1 + (bucket[c + 1] - bucket[c]);
+        // `upper[c]` becomes the cursor for column c's upper part.
+        upper[c] = running;
+        running += len;
+        col_ptr[c + 1] = running;
+    }
+    debug_assert_eq!(running, nnz);
+    let mut row_idx = vec![0usize; nnz];
+    let mut values = vec![0f64; nnz];
+    let mut mass_barycentric = vec![0f64; n];
+    let mut mass_voronoi = vec![0f64; n];
+    let mut mass_circumcentric = vec![0f64; n];
+    for c in 0..n {
+        // All upper entries of column c come from columns < c and have been written.
+        let d = upper[c];
+        let s = sums[c];
+        row_idx[d] = c;
+        values[d] = s.diagonal;
+        mass_barycentric[c] = s.barycentric;
+        mass_voronoi[c] = s.voronoi;
+        mass_circumcentric[c] = s.circumcentric;
+        let mut out = d + 1;
+        for k in bucket[c]..bucket[c + 1] {
+            let r = rows[k] as usize;
+            let v = -vals[k];
+            row_idx[out] = r;
+            values[out] = v;
+            out += 1;
+            let p = upper[r];
+            row_idx[p] = c;
+            values[p] = v;
+            upper[r] = p + 1;
+        }
+    }
+
+    let symbolic = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
+    Ok(CotanMatrices {
+        laplacian: SparseColMat::new(symbolic, values),
+        mass_barycentric,
+        mass_voronoi,
+        mass_circumcentric,
+    })
+}
+
+/// Buckets longer than this (vertices of high valence) are sorted by the standard library.
+const INSERTION_SORT_MAX: usize = 32;
+
+/// Sorts `rows` increasingly, applying the same permutation to `vals`. The buckets are short
+/// (about six entries on a regular mesh), where insertion sort is the fastest; long ones go
+/// through `sort_unstable` on `(row, value)` pairs in a reused buffer so that a vertex of
+/// huge valence does not cost quadratic time.
+#[inline(always)]
+fn sort_bucket(rows: &mut [u32], vals: &mut [f64], long_bucket: &mut Vec<(u32, f64)>) {
+    debug_assert_eq!(rows.len(), vals.len());
+    if rows.len() > INSERTION_SORT_MAX {
+        long_sort(rows, vals, long_bucket);
+        return;
+    }
+    for i in 1..rows.len() {
+        let r = rows[i];
+        let v = vals[i];
+        let mut j = i;
+        while j > 0 && rows[j - 1] > r {
+            rows[j] = rows[j - 1];
+            vals[j] = vals[j - 1];
+            j -= 1;
+        }
+        rows[j] = r;
+        vals[j] = v;
+    }
+}
+
+#[cold]
+#[inline(never)]
+fn long_sort(rows: &mut [u32], vals: &mut [f64], buffer: &mut Vec<(u32, f64)>) {
+    buffer.clear();
+    buffer.extend(rows.iter().copied().zip(vals.iter().copied()));
+    buffer.sort_unstable_by_key(|&(r, _)| r);
+    for (k, &(r, v)) in buffer.iter().enumerate() {
+        rows[k] = r;
+        vals[k] = v;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+    use std::collections::BTreeSet;
+
+    /// The slow definition: a dense matrix and per-triangle masses, each corner's cotangent
+    /// from its own pair of edge vectors.
+    struct Dense {
+        l: Vec<Vec<f64>>,
+        bary: Vec<f64>,
+        voronoi: Vec<f64>,
+        circ: Vec<f64>,
+    }
+
+    fn sub3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+        [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+    }
+
+    fn reference(n: usize, p: &[[f64; 3]], tris: &[[u32; 3]]) -> Dense {
+        let mut d = Dense {
+            l: vec![vec![0.0; n]; n],
+            bary: vec![0.0; n],
+            voronoi: vec![0.0; n],
+            circ: vec![0.0; n],
+        };
+        for tri in tris {
+            let v = tri.map(|x| x as usize);
+            let mut cot = [0.0; 3];
+            let mut dots = [0.0; 3];
+            let mut area = 0.0;
+            for i in 0..3 {
+                let (j, k) = ((i + 1) % 3, (i + 2) % 3);
+                let a = sub3(p[v[j]], p[v[i]]);
+                let b = sub3(p[v[k]], p[v[i]]);
+                let c = cross(a, b);
+                dots[i] = dot(a, b);
+                cot[i] = dots[i] / dot(c, c).sqrt();
+                area = 0.5 * dot(c, c).sqrt();
+            }
+            let len2 = |x: usize, y: usize| {
+                let e = sub3(p[x], p[y]);
+                dot(e, e)
+            };
+            let obtuse_at = (0..3).find(|&i| dots[i] < 0.0);
+            for i in 0..3 {
+                let (j, k) = ((i + 1) % 3, (i + 2) % 3);
+                let (a, b) = (v[j], v[k]);
+                let w = 0.5 * cot[i];
+                d.l[a][b] -= w;
+                d.l[b][a] -= w;
+                d.l[a][a] += w;
+                d.l[b][b] += w;
+                let c = (len2(v[i], v[j]) * cot[k] + len2(v[i], v[k]) * cot[j]) / 8.0;
+                d.circ[v[i]] += c;
+                d.bary[v[i]] += area / 3.0;
+                d.voronoi[v[i]] += match obtuse_at {
+                    None => c,
+                    Some(o) if o == i => area / 2.0,
+                    Some(_) => area / 4.0,
+                };
+            }
+        }
+        d
+    }
+
+    fn max_abs(x: impl IntoIterator<Item = f64>) -> f64 {
+        x.into_iter().fold(0.0, |m, v| m.max(v.abs()))
+    }
+
+    fn assert_close_vec(what: &str, got: &[f64], want: &[f64], tol: f64) {
+        assert_eq!(got.len(), want.len(), "{what}: length");
+        let scale = max_abs(want.iter().copied()).max(f64::MIN_POSITIVE);
+        for (i, (g, w)) in got.iter().zip(want).enumerate() {
+            assert!(
+                (g - w).abs() <= tol * scale,
+                "{what}[{i}]: got {g}, want {w} (scale {scale})"
+            );
+        }
+    }
+
+    /// Checks the structure (sorted columns, pattern = edge graph + diagonal, exact symmetry,
+    /// zero row sums) and compares with the dense definition.
+    fn check_against_reference(n: usize, p: &[[f64; 3]], tris: &[[u32; 3]], m: &CotanMatrices) {
+        check_structure(n, tris, m);
+        let d = reference(n, p, tris);
+        let l = m.laplacian.as_ref();
+        let scale = max_abs(d.l.iter().flatten().copied()).max(f64::MIN_POSITIVE);
+        let mut dense = vec![vec![0.0; n]; n];
+        for c in 0..n {
+            for (r, v) in l.row_idx_of_col(c).zip(l.val_of_col(c)) {
+                dense[r][c] = *v;
+            }
+        }
+        for r in 0..n {
+            for c in 0..n {
+                assert!(
+                    (dense[r][c] - d.l[r][c]).abs() <= 1e-12 * scale,
+                    "L[{r}][{c}]: got {}, want {}",
+                    dense[r][c],
+                    d.l[r][c]
+                );
+            }
+        }
+        assert_close_vec("barycentric", &m.mass_barycentric, &d.bary, 1e-12);
+        assert_close_vec("voronoi", &m.mass_voronoi, &d.voronoi, 1e-12);
+        assert_close_vec("circumcentric", &m.mass_circumcentric, &d.circ, 1e-12);
+    }
+
+    fn check_structure(n: usize, tris: &[[u32; 3]], m: &CotanMatrices) {
+        let l = m.laplacian.as_ref();
+        assert_eq!((l.nrows(), l.ncols()), (n, n));
+        let mut want: BTreeSet<(usize, usize)> = (0..n).map(|i| (i, i)).collect();
+        for t in tris {
+            for i in 0..3 {
+                let (a, b) = (t[i] as usize, t[(i + 1) % 3] as usize);
+                want.insert((a, b));
+                want.insert((b, a));
+            }
+        }
+        let mut got = BTreeSet::new();
+        let scale = max_abs(l.val().iter().copied()).max(f64::MIN_POSITIVE);
+        for c in 0..n {
+            let rows: Vec<usize> = l.row_idx_of_col(c).collect();
+            assert!(rows.windows(2).all(|w| w[0] < w[1]), "column {c} unsorted");
+            let mut sum = 0.0;
+            for (r, v) in rows.iter().zip(l.val_of_col(c)) {
+                got.insert((*r, c));
+                sum += v;
+                // Exact symmetry: the transposed entry is the same number.
+                let t = l.get(c, *r).expect("symmetric pattern");
+                assert_eq!(t.to_bits(), v.to_bits(), "L[{r}][{c}] vs L[{c}][{r}]");
+            }
+            assert!(sum.abs() <= 1e-13 * scale, "column {c} sums to {sum}");
+        }
+        assert_eq!(got, want, "pattern");
+        assert_eq!(l.compute_nnz(), want.len());
+    }
+
+    fn entry(m: &CotanMatrices, r: usize, c: usize) -> f64 {
+        *m.laplacian.as_ref().get(r, c).expect("entry in the pattern")
+    }
+
+    fn lengths_of(p: &[[f64; 3]], tris: &[[u32; 3]]) -> Vec<[f64; 3]> {
+        tris.iter()
+            .map(|t| {
+                let q = t.map(|v| p[v as usize]);
+                [0, 1, 2].map(|i| {
+                    let e = sub3(q[(i + 2) % 3], q[(i + 1) % 3]);
+                    dot(e, e).sqrt()
+                })
+            })
+            .collect()
+    }
+
+    fn assert_same(a: &CotanMatrices, b: &CotanMatrices, tol: f64) {
+        let (la, lb) = (a.laplacian.as_ref(), b.laplacian.as_ref());
+        assert_eq!(la.symbolic().col_ptr(), lb.symbolic().col_ptr());
+        assert_eq!(la.symbolic().row_idx(), lb.symbolic().row_idx());
+        assert_close_vec("L values", la.val(), lb.val(), tol);
+        assert_close_vec("barycentric", &a.mass_barycentric, &b.mass_barycentric, tol);
+        assert_close_vec("voronoi", &a.mass_voronoi, &b.mass_voronoi, tol);
+        assert_close_vec(
+            "circumcentric",
+            &a.mass_circumcentric,
+            &b.mass_circumcentric,
+            tol,
+        );
+    }
+
+    /// SplitMix64, for the randomised meshes (proptest supplies the seed).
+    struct Rng(u64);
+    impl Rng {
+        fn next(&mut self) -> u64 {
+            self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+            let mut z = self.0;
+            z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+            z ^ (z >> 31)
+        }
+        fn below(&mut self, n: usize) -> usize {
+            (self.next() % n as u64) as usize
+        }
+        /// Uniform in [−1, 1).
+        fn sym(&mut self) -> f64 {
+            (self.next() >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+        }
+        fn shuffle<T>(&mut self, x: &mut [T]) {
+            for i in (1..x.len()).rev() {
+                x.swap(i, self.below(i + 1));
+            }
+        }
+    }
+
+    /// A perturbed `nx × ny` grid (random diagonals, random heights), with its vertices
+    /// relabelled at random, `extra` isolated vertices mixed in, the triangles shuffled and
+    /// each triangle's corners rotated or reflected at random.
+    fn random_grid(nx: usize, ny: usize, extra: usize, seed: u64) -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
+        let mut rng = Rng(seed);
+        let n = nx * ny + extra;
+        let mut label: Vec<u32> = (0..n as u32).collect();
+        rng.shuffle(&mut label);
+        let mut p = vec![[0.0; 3]; n];
+        for v in 0..n {
+            let (i, j) = (v % nx, v / nx);
+            p[label[v] as usize] = [
+                i as f64 + 0.2 * rng.sym(),
+                j as f64 + 0.2 * rng.sym(),
+                0.5 * rng.sym(),
+            ];
+        }
+        let id = |i: usize, j: usize| label[j * nx + i];
+        let mut tris = Vec::new();
+        for j in 0..ny - 1 {
+            for i in 0..nx - 1 {
+                let (a, b, c, d) = (id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
+                if rng.below(2) == 0 {
+                    tris.push([a, b, c]);
+                    tris.push([a, c, d]);
+                } else {
+                    tris.push([a, b, d]);
+                    tris.push([b, c, d]);
+                }
+            }
+        }
+        rng.shuffle(&mut tris);
+        for t in &mut tris {
+            t.rotate_left(rng.below(3));
+            if rng.below(2) == 0 {
+                t.swap(0, 1);
+            }
+        }
+        (p, tris)
+    }
+
+    /// Random triangles on a few random points: non-manifold edges, repeated triangles,
+    /// isolated vertices and all.
+    fn random_soup(n: usize, n_tris: usize, seed: u64) -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
+        let mut rng = Rng(seed);
+        let p = (0..n).map(|_| [rng.sym(), rng.sym(), rng.sym()]).collect();
+        let tris = (0..n_tris)
+            .map(|_| {
+                let a = rng.below(n);
+                let b = (a + 1 + rng.below(n - 1)) % n;
+                let mut c = rng.below(n);
+                while c == a || c == b {
+                    c = rng.below(n);
+                }
+                [a as u32, b as u32, c as u32]
+            })
+            .collect();
+        (p, tris)
+    }
+
+    proptest! {
+        #[test]
+        fn grid_meshes_match_the_definition(
+            nx in 2usize..7, ny in 2usize..7, extra in 0usize..3, seed in any::<u64>()
+        ) {
+            let (p, tris) = random_grid(nx, ny, extra, seed);
+            let n = p.len();
+            let m = assemble(n, &p, &tris).unwrap();
+            check_against_reference(n, &p, &tris, &m);
+            let intrinsic = assemble_intrinsic(n, &tris, &lengths_of(&p, &tris)).unwrap();
+            assert_same(&intrinsic, &m, 1e-12);
+        }
+
+        #[test]
+        fn triangle_soups_match_the_definition(
+            n in 3usize..10, n_tris in 0usize..25, seed in any::<u64>()
+        ) {
+            let (p, tris) = random_soup(n, n_tris, seed);
+            let m = assemble(n, &p, &tris).unwrap();
+            check_against_reference(n, &p, &tris, &m);
+        }
+
+        #[test]
+        fn masses_sum_to_the_area(nx in 2usize..7, ny in 2usize..7, seed in any::<u64>()) {
+            let (p, tris) = random_grid(nx, ny, 0, seed);
+            let m = assemble(p.len(), &p, &tris).unwrap();
+            let area: f64 = tris
+                .iter()
+                .map(|t| {
+                    let c = cross(
+                        sub3(p[t[1] as usize], p[t[0] as usize]),
+                        sub3(p[t[2] as usize], p[t[0] as usize]),
+                    );
+                    0.5 * dot(c, c).sqrt()
+                })
+                .sum();
+            for mass in [&m.mass_barycentric, &m.mass_voronoi, &m.mass_circumcentric] {
+                let s: f64 = mass.iter().sum();
+                prop_assert!((s - area).abs() <= 1e-12 * area);
+            }
+            prop_assert!(m.mass_voronoi.iter().all(|&x| x > 0.0));
+        }
+    }
+
+    #[test]
+    fn equilateral_triangle() {
+        let a = 2.5;
+        let h = a * 3f64.sqrt() / 2.0;
+        let p = [[0.0, 0.0, 0.0], [a, 0.0, 0.0], [a / 2.0, h, 0.0]];
+        let tris = [[0, 1, 2]];
+        let m = assemble(3, &p, &tris).unwrap();
+        check_against_reference(3, &p, &tris, &m);
+        let cot60 = 1.0 / 3f64.sqrt();
+        let area = 3f64.sqrt() / 4.0 * a * a;
+        for i in 0..3 {
+            for j in 0..3 {
+                let want = if i == j { cot60 } else { -0.5 * cot60 };
+                assert!((entry(&m, i, j) - want).abs() < 1e-15, "L[{i}][{j}]");
+            }
+            for mass in [&m.mass_barycentric, &m.mass_voronoi, &m.mass_circumcentric] {
+                assert!((mass[i] - area / 3.0).abs() < 1e-14);
+            }
+        }
+        let intrinsic = assemble_intrinsic(3, &tris, &[[a, a, a]]).unwrap();
+        assert_same(&intrinsic, &m, 1e-14);
+    }
+
+    #[test]
+    fn unit_square_keeps_the_zero_on_its_diagonal_edge() {
+        let p = [
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [1.0, 1.0, 0.0],
+            [0.0, 1.0, 0.0],
+        ];
+        let tris = [[0, 1, 2], [0, 2, 3]];
+        let m = assemble(4, &p, &tris).unwrap();
+        check_against_reference(4, &p, &tris, &m);
+        let l = m.laplacian.as_ref();
+        assert_eq!(l.compute_nnz(), 14);
+        assert_eq!(l.symbolic().col_ptr(), &[0, 4, 7, 11, 14]);
+        // cot 90° = 0 on both sides of the diagonal edge 0–2: an explicit zero.
+        assert!(entry(&m, 0, 2).abs() < 1e-15);
+        assert!(entry(&m, 2, 0).abs() < 1e-15);
+        // cot 45° = 1 opposite every side of the square.
+        for (i, j) in [(0, 1), (1, 2), (2, 3), (3, 0)] {
+            assert!((entry(&m, i, j) + 0.5).abs() < 1e-15);
+        }
+        for i in 0..4 {
+            assert!((entry(&m, i, i) - 1.0).abs() < 1e-15);
+            assert!((m.mass_voronoi[i] - 0.25).abs() < 1e-15);
+            assert!((m.mass_circumcentric[i] - 0.25).abs() < 1e-15);
+        }
+        let third = 1.0 / 3.0;
+        let want_bary = [third, third / 2.0, third, third / 2.0];
+        assert_close_vec("barycentric", &m.mass_barycentric, &want_bary, 1e-15);
+    }
+
+    #[test]
+    fn regular_tetrahedron() {
+        let p = [
+            [1.0, 1.0, 1.0],
+            [1.0, -1.0, -1.0],
+            [-1.0, 1.0, -1.0],
+            [-1.0, -1.0, 1.0],
+        ];
+        let tris = [[0, 1, 2], [0, 3, 1], [0, 2, 3], [1, 3, 2]];
+        let m = assemble(4, &p, &tris).unwrap();
+        check_against_reference(4, &p, &tris, &m);
+        let s3 = 3f64.sqrt();
+        // Two 60° angles per edge: −½·2·cot 60° = −1/√3; three edges per vertex.
+        for i in 0..4 {
+            for j in 0..4 {
+                let want = if i == j { s3 } else { -1.0 / s3 };
+                assert!((entry(&m, i, j) - want).abs() < 1e-15, "L[{i}][{j}]");
+            }
+            // Edge 2√2, face area (√3/4)·8 = 2√3; each vertex is in three faces.
+            for mass in [&m.mass_barycentric, &m.mass_voronoi, &m.mass_circumcentric] {
+                assert!((mass[i] - 2.0 * s3).abs() < 1e-14);
+            }
+        }
+        assert_eq!(m.laplacian.compute_nnz(), 16);
+    }
+
+    #[test]
+    fn obtuse_triangle_masses_and_negative_cotangent() {
+        // Obtuse at vertex 2: cot θ₀ = cot θ₁ = 4, cot θ₂ = −15/8; area 1.
+        let p = [[0.0, 0.0, 0.0], [4.0, 0.0, 0.0], [2.0, 0.5, 0.0]];
+        let tris = [[0, 1, 2]];
+        let m = assemble(3, &p, &tris).unwrap();
+        check_against_reference(3, &p, &tris, &m);
+        assert_close_vec("voronoi", &m.mass_voronoi, &[0.25, 0.25, 0.5], 1e-15);
+        assert_close_vec("bary", &m.mass_barycentric, &[1.0 / 3.0; 3], 1e-15);
+        // Signed circumcentric areas: the circumcentre lies outside the triangle.
+        assert_close_vec(
+            "circumcentric",
+            &m.mass_circumcentric,
+            &[-13.0 / 8.0, -13.0 / 8.0, 4.25],
+            1e-15,
+        );
+        // The negative cotangent is kept: a positive off-diagonal entry.
+        assert!((entry(&m, 0, 1) - 15.0 / 16.0).abs() < 1e-15);
+        assert!((entry(&m, 0, 2) + 2.0).abs() < 1e-15);
+        assert!((entry(&m, 1, 2) + 2.0).abs() < 1e-15);
+        let l = [16f64.sqrt(), 4.25f64.sqrt(), 4.25f64.sqrt()];
+        let intrinsic = assemble_intrinsic(3, &tris, &[[l[1], l[2], l[0]]]).unwrap();
+        assert_same(&intrinsic, &m, 1e-14);
+    }
+
+    #[test]
+    fn high_valence_fan_takes_the_long_bucket_path() {
+        // Vertex 0 is the centre of a 100-triangle fan: its bucket has 200 entries.
+        let k = 100u32;
+        let mut p = vec![[0.0, 0.0, 0.3]];
+        for i in 0..k {
+            let a = std::f64::consts::TAU * f64::from(i) / f64::from(k);
+            p.push([a.cos(), a.sin(), 0.1 * (3.0 * a).sin()]);
+        }
+        let tris: Vec<[u32; 3]> = (0..k).map(|i| [0, 1 + i, 1 + (i + 1) % k]).collect();
+        let m = assemble(p.len(), &p, &tris).unwrap();
+        check_against_reference(p.len(), &p, &tris, &m);
+    }
+
+    #[test]
+    fn empty_and_isolated() {
+        let m = assemble(3, &[[0.0; 3]; 3], &[]).unwrap();
+        let l = m.laplacian.as_ref();
+        assert_eq!(l.symbolic().col_ptr(), &[0, 1, 2, 3]);
+        assert_eq!(l.symbolic().row_idx(), &[0, 1, 2]);
+        assert!(l.val().iter().all(|&v| v == 0.0));
+        assert_eq!(m.mass_voronoi, vec![0.0; 3]);
+        let m = assemble(0, &[], &[]).unwrap();
+        assert_eq!(m.laplacian.as_ref().nrows(), 0);
+    }
+
+    #[test]
+    fn errors_name_the_culprit() {
+        let p = [
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [1.0, 1.0, 0.0],
+        ];
+        assert_eq!(
+            assemble(4, &p, &[[0, 1, 2], [1, 3, 4]]).unwrap_err(),
+            DecError::Complex(ComplexError::IndexOutOfRange {
+                cell: 1,
+                vertex: 4,
+                n_vertices: 4
+            })
+        );
+        assert_eq!(
+            assemble(4, &p, &[[0, 1, 2], [1, 3, 3]]).unwrap_err(),
+            DecError::Complex(ComplexError::RepeatedVertex { cell: 1, vertex: 3 })
+        );
+        assert!(matches!(
+            assemble(5, &p, &[[0, 1, 2]]).unwrap_err(),
+            DecError::LengthMismatch { what: "positions", expected: 5, got: 4 }
+        ));
+        let mut nan = p;
+        nan[3][1] = f64::NAN;
+        assert_eq!(
+            assemble(4, &nan, &[[0, 1, 2], [1, 3, 2]]).unwrap_err(),
+            DecError::NonFinite { what: "positions", index: 3 }
+        );
+        // An unused vertex may hold anything.
+        assert!(assemble(4, &nan, &[[0, 1, 2]]).is_ok());
+        let mut inf = p;
+        inf[0][2] = f64::INFINITY;
+        assert_eq!(
+            assemble(4, &inf, &[[0, 1, 2]]).unwrap_err(),
+            DecError::NonFinite { what: "positions", index: 0 }
+        );
+        // Collinear triangle 1, and a needle (area 5e-16 against squared length 1) as 2.
+        let q = [
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [2.0, 0.0, 0.0],
+            [0.5, 1e-15, 0.0],
+            [0.5, 1e-6, 0.0],
+        ];
+        match assemble(6, &q, &[[0, 1, 2], [0, 1, 3]]).unwrap_err() {
+            DecError::DegenerateCell { k: 2, cell: 1, volume } => assert_eq!(volume, 0.0),
+            e => panic!("{e:?}"),
+        }
+        assert!(matches!(
+            assemble(6, &q, &[[0, 1, 2], [1, 2, 5], [0, 1, 4]]).unwrap_err(),
+            DecError::DegenerateCell { k: 2, cell: 2, .. }
+        ));
+        assert!(assemble(6, &q, &[[0, 1, 5]]).is_ok());
+    }
+
+    #[test]
+    fn intrinsic_errors() {
+        let tris = [[0, 1, 2], [0, 2, 3]];
+        let ok = [1.0, 1.0, 1.0];
+        assert_eq!(
+            assemble_intrinsic(4, &tris, &[ok, [1.0, 3.0, 1.5]]).unwrap_err(),
+            DecError::InvalidMetric { simplex: 1, dim: 2 }
+        );
+        assert_eq!(
+            assemble_intrinsic(4, &tris, &[[-1.0, 1.0, 1.0], ok]).unwrap_err(),
+            DecError::InvalidMetric { simplex: 0, dim: 2 }
+        );
+        assert!(matches!(
+            assemble_intrinsic(4, &tris, &[ok, [1.0, 2.0, 1.0]]).unwrap_err(),
+            DecError::DegenerateCell { k: 2, cell: 1, .. }
+        ));
+        assert_eq!(
+            assemble_intrinsic(4, &tris, &[ok, [1.0, f64::NAN, 1.0]]).unwrap_err(),
+            DecError::NonFinite { what: "corner_opposite_lengths", index: 1 }
+        );
+        assert!(matches!(
+            assemble_intrinsic(4, &tris, &[ok]).unwrap_err(),
+            DecError::LengthMismatch { expected: 2, got: 1, .. }
+        ));
+        assert_eq!(
+            assemble_intrinsic(3, &tris, &[ok, ok]).unwrap_err(),
+            DecError::Complex(ComplexError::IndexOutOfRange {
+                cell: 1,
+                vertex: 3,
+                n_vertices: 3
+            })
+        );
+    }
+}

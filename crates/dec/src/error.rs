@@ -1,0 +1,105 @@
+//! The typed error of the calculus.
+
+use stokes_complex::ComplexError;
+use thiserror::Error;
+
+/// What can go wrong building or applying DEC operators and solving with them.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum DecError {
+    /// The complex itself is invalid.
+    #[error(transparent)]
+    Complex(#[from] ComplexError),
+    /// The calculus was declared for one dimension and the complex has another.
+    #[error("the calculus is for {expected}-dimensional complexes; this complex has dimension {got}")]
+    DimensionMismatch {
+        /// The dimension of the calculus type.
+        expected: usize,
+        /// The dimension of the complex.
+        got: usize,
+    },
+    /// A form or operator belongs to another calculus (another complex).
+    #[error("{what} belongs to another complex than this calculus")]
+    WrongComplex {
+        /// What was mixed up.
+        what: &'static str,
+    },
+    /// A vector has the wrong length.
+    #[error("{what}: expected {expected} values, got {got}")]
+    LengthMismatch {
+        /// What the vector is.
+        what: &'static str,
+        /// The expected length.
+        expected: usize,
+        /// The given length.
+        got: usize,
+    },
+    /// An operator is not defined for this dual structure or complex.
+    #[error("{operator} is not available with the {dual} dual: {reason}")]
+    Unsupported {
+        /// The operator asked for.
+        operator: String,
+        /// The dual structure.
+        dual: String,
+        /// Why not.
+        reason: String,
+    },
+    /// A cell has zero (or negative, or non-finite) primal volume where the operator divides
+    /// by it.
+    #[error("{k}-cell {cell} has primal volume {volume:e}; the Hodge star divides by it")]
+    DegenerateCell {
+        /// The degree.
+        k: usize,
+        /// The cell.
+        cell: usize,
+        /// Its volume.
+        volume: f64,
+    },
+    /// A dual cell has zero volume where an inverse Hodge star divides by it.
+    #[error("the dual of {k}-cell {cell} has volume {volume:e}; the inverse Hodge star divides by it")]
+    DegenerateDualCell {
+        /// The primal degree.
+        k: usize,
+        /// The primal cell.
+        cell: usize,
+        /// The dual volume.
+        volume: f64,
+    },
+    /// Edge lengths that violate the triangle inequality on a simplex.
+    #[error("simplex {simplex} (dimension {dim}) cannot be realised with its edge lengths")]
+    InvalidMetric {
+        /// The top simplex.
+        simplex: usize,
+        /// Its dimension.
+        dim: usize,
+    },
+    /// A matrix that should be symmetric positive definite is not (numerically).
+    #[error("the matrix is not positive definite (pivot {pivot} of {n} failed)")]
+    NotPositiveDefinite {
+        /// The failed pivot (in the factorisation's order).
+        pivot: usize,
+        /// The matrix size.
+        n: usize,
+    },
+    /// A zero pivot in an LDLᵀ factorisation (the matrix is singular).
+    #[error("the matrix is singular (zero pivot {pivot} of {n})")]
+    Singular {
+        /// The failed pivot.
+        pivot: usize,
+        /// The matrix size.
+        n: usize,
+    },
+    /// New values do not fit the sparsity pattern a factorisation was analysed for.
+    #[error("the matrix does not have the sparsity pattern the solver was built for")]
+    PatternMismatch,
+    /// A matrix operation failed inside the linear algebra library.
+    #[error("linear algebra failure: {0}")]
+    LinearAlgebra(String),
+    /// A value that must be finite is not.
+    #[error("{what} is not finite at index {index}")]
+    NonFinite {
+        /// What the vector is.
+        what: &'static str,
+        /// The first bad index.
+        index: usize,
+    },
+}
