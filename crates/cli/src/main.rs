@@ -12,6 +12,7 @@ mod builtin;
 mod convert;
 mod info;
 mod input;
+mod operator;
 mod render;
 
 /// Discrete exterior calculus on cell complexes.
@@ -32,6 +33,14 @@ enum Command {
     /// Convert a mesh between OBJ, PLY, OFF and MEDIT .mesh (by extension).
     #[command(after_help = "Example: stokes convert --mesh bunny.obj --out bunny.ply")]
     Convert(convert::ConvertArgs),
+    /// Write a DEC operator (d, Hodge stars, codifferentials, Laplacians, mass, ...) as a
+    /// Matrix Market file; rows and columns are indexed by cells in file order.
+    #[command(
+        after_help = "Example: stokes operator --mesh bunny.obj --op laplacian --out L.mtx --cells L.cells\n\
+        Example: stokes operator --builtin sphere --op mass --dual mixed --out M.mtx\n\
+        Example: stokes operator --list"
+    )]
+    Operator(operator::OperatorArgs),
 }
 
 fn main() -> ExitCode {
@@ -39,6 +48,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Info(a) => info::run(&a),
         Command::Convert(a) => convert::run(&a),
+        Command::Operator(a) => operator::run(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

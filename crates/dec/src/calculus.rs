@@ -1,12 +1,12 @@
 //! The calculus: a complex, its metric and its dual, building every operator on request.
 
+use crate::DecError;
 use crate::degree::{D0, D1, D2, Degree, Dimension, Dual, InDim, Pred, Primal, Primality, Succ};
 use crate::dual::{Circumcentric, DualStructure, Volumes};
 use crate::form::Form;
 use crate::geometry::Geometry;
 use crate::matrix::Matrix;
 use crate::operator::{Operator, Space};
-use crate::DecError;
 use std::collections::HashMap;
 use std::marker::PhantomData;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -222,7 +222,11 @@ impl<G: Geometry, N: Dimension> Calculus<G, N> {
     /// dₖ as a matrix (n_{k+1} × n_k).
     pub(crate) fn d_matrix(&self, k: usize) -> Result<Arc<Matrix>, DecError> {
         self.cached(Key::D(k), || {
-            Ok(Matrix::from_incidence(self.geometry.boundary(k + 1)?, true, 1.0))
+            Ok(Matrix::from_incidence(
+                self.geometry.boundary(k + 1)?,
+                true,
+                1.0,
+            ))
         })
     }
 
@@ -231,19 +235,25 @@ impl<G: Geometry, N: Dimension> Calculus<G, N> {
         let n = N::N;
         self.cached(Key::DualD(j), || {
             let s = if (n - j) % 2 == 0 { 1.0 } else { -1.0 };
-            Ok(Matrix::from_incidence(self.geometry.boundary(n - j)?, false, s))
+            Ok(Matrix::from_incidence(
+                self.geometry.boundary(n - j)?,
+                false,
+                s,
+            ))
         })
     }
 
     fn star_values(&self, k: usize) -> Result<Vec<f64>, DecError> {
         let v = self.volumes()?;
-        let dual = v.dual.get(k).and_then(|d| d.as_ref()).ok_or_else(|| {
-            DecError::Unsupported {
+        let dual = v
+            .dual
+            .get(k)
+            .and_then(|d| d.as_ref())
+            .ok_or_else(|| DecError::Unsupported {
                 operator: format!("star{k}"),
                 dual: self.dual.name().into(),
                 reason: format!("it defines no dual volumes in degree {k}"),
-            }
-        })?;
+            })?;
         let primal = &v.primal[k];
         let mut out = Vec::with_capacity(primal.len());
         for (i, (&p, &d)) in primal.iter().zip(dual).enumerate() {
@@ -438,13 +448,17 @@ impl<G: Geometry, N: Dimension> Calculus<G, N> {
     ///
     /// # Errors
     /// As [`star`](Self::star).
-    pub fn laplacian(&self) -> Result<Operator<Form<D0, Primal>, Form<N0Complement<N>, Dual>>, DecError>
+    pub fn laplacian(
+        &self,
+    ) -> Result<Operator<Form<D0, Primal>, Form<N0Complement<N>, Dual>>, DecError>
     where
         D0: InDim<N>,
     {
         let d0 = self.d_matrix(0)?;
         let m = self.cached(Key::Laplacian(usize::MAX), || {
-            d0.transpose()?.compose(&*self.star_matrix(1)?)?.compose(&d0)
+            d0.transpose()?
+                .compose(&*self.star_matrix(1)?)?
+                .compose(&d0)
         })?;
         Ok(self.typed(m))
     }
@@ -489,7 +503,9 @@ impl<G: Geometry, N: Dimension> Calculus<G, N> {
     ///
     /// # Errors
     /// As [`star`](Self::star).
-    pub fn curl(&self) -> Result<Operator<Form<D1, Primal>, Form<<D2 as InDim<N>>::Complement, Dual>>, DecError>
+    pub fn curl(
+        &self,
+    ) -> Result<Operator<Form<D1, Primal>, Form<<D2 as InDim<N>>::Complement, Dual>>, DecError>
     where
         D2: InDim<N>,
     {
@@ -536,7 +552,9 @@ impl<G: Geometry, N: Dimension> Calculus<G, N> {
             return Err(DecError::WrongComplex { what: "a form" });
         }
         let w = self.inner_product_weights::<Form<D, P>>()?;
-        let w = w.diagonal().ok_or(DecError::LinearAlgebra("non-diagonal star".into()))?;
+        let w = w
+            .diagonal()
+            .ok_or(DecError::LinearAlgebra("non-diagonal star".into()))?;
         Ok(a.values()
             .iter()
             .zip(b.values())
@@ -551,9 +569,14 @@ impl<G: Geometry, N: Dimension> Calculus<G, N> {
     /// # Errors
     /// [`DecError::WrongComplex`] for an operator of another calculus; as
     /// [`inner_product_weights`](Self::inner_product_weights) (the weights must be invertible).
-    pub fn adjoint<A: Space, B: Space>(&self, op: &Operator<A, B>) -> Result<Operator<B, A>, DecError> {
+    pub fn adjoint<A: Space, B: Space>(
+        &self,
+        op: &Operator<A, B>,
+    ) -> Result<Operator<B, A>, DecError> {
         if op.owner() != self.id {
-            return Err(DecError::WrongComplex { what: "an operator" });
+            return Err(DecError::WrongComplex {
+                what: "an operator",
+            });
         }
         let wa = self.inner_product_weights::<A>()?;
         let wa_inv = match wa.diagonal() {

@@ -397,7 +397,11 @@ where
     for c in 0..n {
         let (start, end) = (bucket[c], bucket[c + 1]);
         bucket[c] = write;
-        sort_bucket(&mut rows[start..end], &mut vals[start..end], &mut long_bucket);
+        sort_bucket(
+            &mut rows[start..end],
+            &mut vals[start..end],
+            &mut long_bucket,
+        );
         let mut k = start;
         while k < end {
             let row = rows[k];
@@ -645,7 +649,10 @@ mod tests {
     }
 
     fn entry(m: &CotanMatrices, r: usize, c: usize) -> f64 {
-        *m.laplacian.as_ref().get(r, c).expect("entry in the pattern")
+        *m.laplacian
+            .as_ref()
+            .get(r, c)
+            .expect("entry in the pattern")
     }
 
     fn lengths_of(p: &[[f64; 3]], tris: &[[u32; 3]]) -> Vec<[f64; 3]> {
@@ -702,7 +709,12 @@ mod tests {
     /// A perturbed `nx × ny` grid (random diagonals, random heights), with its vertices
     /// relabelled at random, `extra` isolated vertices mixed in, the triangles shuffled and
     /// each triangle's corners rotated or reflected at random.
-    fn random_grid(nx: usize, ny: usize, extra: usize, seed: u64) -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
+    fn random_grid(
+        nx: usize,
+        ny: usize,
+        extra: usize,
+        seed: u64,
+    ) -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
         let mut rng = Rng(seed);
         let n = nx * ny + extra;
         let mut label: Vec<u32> = (0..n as u32).collect();
@@ -956,13 +968,20 @@ mod tests {
         );
         assert!(matches!(
             assemble(5, &p, &[[0, 1, 2]]).unwrap_err(),
-            DecError::LengthMismatch { what: "positions", expected: 5, got: 4 }
+            DecError::LengthMismatch {
+                what: "positions",
+                expected: 5,
+                got: 4
+            }
         ));
         let mut nan = p;
         nan[3][1] = f64::NAN;
         assert_eq!(
             assemble(4, &nan, &[[0, 1, 2], [1, 3, 2]]).unwrap_err(),
-            DecError::NonFinite { what: "positions", index: 3 }
+            DecError::NonFinite {
+                what: "positions",
+                index: 3
+            }
         );
         // An unused vertex may hold anything.
         assert!(assemble(4, &nan, &[[0, 1, 2]]).is_ok());
@@ -970,7 +989,10 @@ mod tests {
         inf[0][2] = f64::INFINITY;
         assert_eq!(
             assemble(4, &inf, &[[0, 1, 2]]).unwrap_err(),
-            DecError::NonFinite { what: "positions", index: 0 }
+            DecError::NonFinite {
+                what: "positions",
+                index: 0
+            }
         );
         // Collinear triangle 1, and a needle (area 5e-16 against squared length 1) as 2.
         let q = [
@@ -982,7 +1004,11 @@ mod tests {
             [0.5, 1e-6, 0.0],
         ];
         match assemble(6, &q, &[[0, 1, 2], [0, 1, 3]]).unwrap_err() {
-            DecError::DegenerateCell { k: 2, cell: 1, volume } => assert_eq!(volume, 0.0),
+            DecError::DegenerateCell {
+                k: 2,
+                cell: 1,
+                volume,
+            } => assert_eq!(volume, 0.0),
             e => panic!("{e:?}"),
         }
         assert!(matches!(
@@ -1010,11 +1036,18 @@ mod tests {
         ));
         assert_eq!(
             assemble_intrinsic(4, &tris, &[ok, [1.0, f64::NAN, 1.0]]).unwrap_err(),
-            DecError::NonFinite { what: "corner_opposite_lengths", index: 1 }
+            DecError::NonFinite {
+                what: "corner_opposite_lengths",
+                index: 1
+            }
         );
         assert!(matches!(
             assemble_intrinsic(4, &tris, &[ok]).unwrap_err(),
-            DecError::LengthMismatch { expected: 2, got: 1, .. }
+            DecError::LengthMismatch {
+                expected: 2,
+                got: 1,
+                ..
+            }
         ));
         assert_eq!(
             assemble_intrinsic(3, &tris, &[ok, ok]).unwrap_err(),

@@ -326,9 +326,15 @@ pub(crate) fn top_cell_counts(g: &dyn Geometry) -> Result<Vec<Vec<u32>>, DecErro
 /// Cubical complexes (and digital surfaces): |σₖ| = hᵏ, |⋆σₖ| = #(top cells ∋ σ)·(h/2)ⁿ⁻ᵏ.
 fn cubical_volumes(g: &dyn Geometry) -> Result<Volumes, DecError> {
     let n = g.dim();
-    let h = if g.num_cells(1) > 0 { g.edge_length(0) } else { 1.0 };
+    let h = if g.num_cells(1) > 0 {
+        g.edge_length(0)
+    } else {
+        1.0
+    };
     let counts = top_cell_counts(g)?;
-    let primal = (0..=n).map(|k| vec![h.powi(k as i32); g.num_cells(k)]).collect();
+    let primal = (0..=n)
+        .map(|k| vec![h.powi(k as i32); g.num_cells(k)])
+        .collect();
     let dual = (0..=n)
         .map(|k| {
             let s = (h / 2.0).powi((n - k) as i32);
@@ -423,8 +429,7 @@ impl DualStructure for MixedVoronoi {
                 return Err(DecError::Unsupported {
                     operator: "mass matrix".into(),
                     dual: self.name().into(),
-                    reason: "mixed Voronoi areas are defined on triangle surfaces and grids"
-                        .into(),
+                    reason: "mixed Voronoi areas are defined on triangle surfaces and grids".into(),
                 });
             }
         };

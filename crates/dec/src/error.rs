@@ -10,7 +10,9 @@ pub enum DecError {
     #[error(transparent)]
     Complex(#[from] ComplexError),
     /// The calculus was declared for one dimension and the complex has another.
-    #[error("the calculus is for {expected}-dimensional complexes; this complex has dimension {got}")]
+    #[error(
+        "the calculus is for {expected}-dimensional complexes; this complex has dimension {got}"
+    )]
     DimensionMismatch {
         /// The dimension of the calculus type.
         expected: usize,
@@ -55,7 +57,9 @@ pub enum DecError {
         volume: f64,
     },
     /// A dual cell has zero volume where an inverse Hodge star divides by it.
-    #[error("the dual of {k}-cell {cell} has volume {volume:e}; the inverse Hodge star divides by it")]
+    #[error(
+        "the dual of {k}-cell {cell} has volume {volume:e}; the inverse Hodge star divides by it"
+    )]
     DegenerateDualCell {
         /// The primal degree.
         k: usize,

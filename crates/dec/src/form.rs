@@ -1,7 +1,7 @@
 //! Discrete differential forms with their degree and primality in the type.
 
-use crate::degree::{D0, D1, D2, D3, Degree, Dual, Primal, Primality};
 use crate::DecError;
+use crate::degree::{D0, D1, D2, D3, Degree, Dual, Primal, Primality};
 use std::marker::PhantomData;
 
 /// A discrete k-form: one real value per primal k-cell (a primal form, a cochain: the

@@ -164,9 +164,16 @@ pub fn local_simplex<G: Geometry + ?Sized>(
     }
     let len = |a: usize, b: usize| -> f64 {
         let e = face_index[(1 << a) | (1 << b)];
-        if e == usize::MAX { f64::NAN } else { g.edge_length(e) }
+        if e == usize::MAX {
+            f64::NAN
+        } else {
+            g.edge_length(e)
+        }
     };
-    let bad = || DecError::InvalidMetric { simplex: idx, dim: k };
+    let bad = || DecError::InvalidMetric {
+        simplex: idx,
+        dim: k,
+    };
     let mut coords = vec![[0.0; 3]; nv];
     if k >= 1 {
         let l01 = len(0, 1);

@@ -94,7 +94,11 @@ impl Matrix {
     /// # Panics
     /// If `x.len() != ncols()`.
     pub fn apply(&self, x: &[f64]) -> Vec<f64> {
-        assert_eq!(x.len(), self.ncols(), "vector length must equal the column count");
+        assert_eq!(
+            x.len(),
+            self.ncols(),
+            "vector length must equal the column count"
+        );
         match self {
             Matrix::Diagonal(d) => d.iter().zip(x).map(|(a, b)| a * b).collect(),
             Matrix::Sparse(s) => {
@@ -205,9 +209,7 @@ impl Matrix {
     pub fn transpose(&self) -> Result<Matrix, DecError> {
         Ok(match self {
             Matrix::Diagonal(d) => Matrix::Diagonal(d.clone()),
-            Matrix::Sparse(s) => {
-                Matrix::Sparse(s.as_ref().transpose().to_col_major().map_err(la)?)
-            }
+            Matrix::Sparse(s) => Matrix::Sparse(s.as_ref().transpose().to_col_major().map_err(la)?),
         })
     }
 
@@ -281,7 +283,10 @@ impl Matrix {
     #[cfg(feature = "sprs")]
     pub fn to_sprs(&self) -> Result<sprs::CsMat<f64>, DecError> {
         let s = self.to_sparse()?;
-        let (cp, ri) = (s.symbolic().col_ptr().to_vec(), s.symbolic().row_idx().to_vec());
+        let (cp, ri) = (
+            s.symbolic().col_ptr().to_vec(),
+            s.symbolic().row_idx().to_vec(),
+        );
         sprs::CsMat::try_new_csc((s.nrows(), s.ncols()), cp, ri, s.val().to_vec())
             .map_err(|(_, _, _, e)| DecError::LinearAlgebra(e.to_string()))
     }

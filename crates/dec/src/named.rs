@@ -1,10 +1,10 @@
 //! Operators by name, for command lines and bindings: the same matrices as the typed API.
 
+use crate::DecError;
 use crate::calculus::Calculus;
 use crate::degree::Dimension;
 use crate::geometry::Geometry;
 use crate::matrix::Matrix;
-use crate::DecError;
 use std::sync::Arc;
 
 /// Which cells index the rows or the columns of a named operator: the primal cells of a
@@ -30,14 +30,35 @@ pub struct NamedOperator {
 
 /// The operator names with a one-line description; `k` stands for a degree digit.
 pub const OPERATOR_NAMES: &[(&str, &str)] = &[
-    ("dk", "exterior derivative d_k = ∂_{k+1}ᵀ on primal k-forms (k < n)"),
-    ("dual-dk", "dual exterior derivative (−1)^{n−k} ∂_{n−k} on dual k-forms (k < n)"),
-    ("stark", "Hodge star ⋆_k = diag(|⋆σ|/|σ|), primal k → dual n−k"),
+    (
+        "dk",
+        "exterior derivative d_k = ∂_{k+1}ᵀ on primal k-forms (k < n)",
+    ),
+    (
+        "dual-dk",
+        "dual exterior derivative (−1)^{n−k} ∂_{n−k} on dual k-forms (k < n)",
+    ),
+    (
+        "stark",
+        "Hodge star ⋆_k = diag(|⋆σ|/|σ|), primal k → dual n−k",
+    ),
     ("stark-inv", "inverse Hodge star ⋆_k⁻¹, dual n−k → primal k"),
-    ("codiffk", "codifferential δ_k = ⋆_{k−1}⁻¹ d_{k−1}ᵀ ⋆_k (1 ≤ k ≤ n)"),
-    ("hodge-laplaciank", "Laplace–de Rham Δ_k = dδ + δd, positive semidefinite"),
-    ("laplacian", "bare cotangent Laplacian d₀ᵀ ⋆₁ d₀ (no ⋆₀⁻¹, no boundary condition)"),
-    ("mass", "mass matrix ⋆₀ (circumcentric, barycentric lumped or mixed Voronoi)"),
+    (
+        "codiffk",
+        "codifferential δ_k = ⋆_{k−1}⁻¹ d_{k−1}ᵀ ⋆_k (1 ≤ k ≤ n)",
+    ),
+    (
+        "hodge-laplaciank",
+        "Laplace–de Rham Δ_k = dδ + δd, positive semidefinite",
+    ),
+    (
+        "laplacian",
+        "bare cotangent Laplacian d₀ᵀ ⋆₁ d₀ (no ⋆₀⁻¹, no boundary condition)",
+    ),
+    (
+        "mass",
+        "mass matrix ⋆₀ (circumcentric, barycentric lumped or mixed Voronoi)",
+    ),
     ("gradient", "d₀"),
     ("divergence", "−δ₁"),
     ("curl", "⋆₂ d₁ (n ≥ 2)"),
@@ -62,7 +83,10 @@ impl<G: Geometry, N: Dimension> Calculus<G, N> {
     /// building the operator reports.
     pub fn operator_by_name(&self, name: &str) -> Result<NamedOperator, DecError> {
         let n = N::N;
-        let p = |degree| CellIndex { degree, dual: false };
+        let p = |degree| CellIndex {
+            degree,
+            dual: false,
+        };
         let dl = |j: usize| CellIndex {
             degree: n - j,
             dual: true,
@@ -112,7 +136,10 @@ impl<G: Geometry, N: Dimension> Calculus<G, N> {
         match name {
             "laplacian" => {
                 let d0 = self.d_matrix(0)?;
-                let m = d0.transpose()?.compose(&*self.star_matrix(1)?)?.compose(&d0)?;
+                let m = d0
+                    .transpose()?
+                    .compose(&*self.star_matrix(1)?)?
+                    .compose(&d0)?;
                 out(Arc::new(m), dl(n), p(0))
             }
             "mass" => out(self.star_matrix(0)?, dl(n), p(0)),

@@ -1,9 +1,9 @@
 //! Typed linear operators between form spaces.
 
+use crate::DecError;
 use crate::degree::{Degree, Primality};
 use crate::form::Form;
 use crate::matrix::Matrix;
-use crate::DecError;
 use std::marker::PhantomData;
 use std::sync::Arc;
 
@@ -88,7 +88,11 @@ impl<A: Space, B: Space> std::fmt::Debug for Operator<A, B> {
             B::DEGREE,
             self.matrix.nrows(),
             self.matrix.ncols(),
-            if self.matrix.diagonal().is_some() { ", diagonal" } else { "" }
+            if self.matrix.diagonal().is_some() {
+                ", diagonal"
+            } else {
+                ""
+            }
         )
     }
 }
@@ -125,7 +129,9 @@ impl<A: Space, B: Space> Operator<A, B> {
     /// [`DecError::WrongComplex`] for operators of different calculi.
     pub fn compose<Z: Space>(&self, rhs: &Operator<Z, A>) -> Result<Operator<Z, B>, DecError> {
         if self.owner != rhs.owner {
-            return Err(DecError::WrongComplex { what: "an operator" });
+            return Err(DecError::WrongComplex {
+                what: "an operator",
+            });
         }
         Ok(Operator::from_matrix(
             Arc::new(self.matrix.compose(&rhs.matrix)?),
@@ -139,7 +145,9 @@ impl<A: Space, B: Space> Operator<A, B> {
     /// [`DecError::WrongComplex`] for operators of different calculi.
     pub fn try_add(&self, rhs: &Self) -> Result<Self, DecError> {
         if self.owner != rhs.owner {
-            return Err(DecError::WrongComplex { what: "an operator" });
+            return Err(DecError::WrongComplex {
+                what: "an operator",
+            });
         }
         Ok(Operator::from_matrix(
             Arc::new(self.matrix.add(&rhs.matrix)?),
@@ -160,7 +168,10 @@ impl<A: Space, B: Space> Operator<A, B> {
         if x.space_owner() != self.owner {
             return Err(DecError::WrongComplex { what: "a form" });
         }
-        Ok(B::space_make(self.matrix.apply(x.space_values()), self.owner))
+        Ok(B::space_make(
+            self.matrix.apply(x.space_values()),
+            self.owner,
+        ))
     }
 }
 

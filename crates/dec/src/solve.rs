@@ -18,7 +18,8 @@
 //!
 //! The factorisations are faer 0.24's: an approximate minimum degree (AMD) fill-reducing
 //! ordering, then a supernodal or simplicial kernel as faer's automatic threshold chooses
-//! (supernodal, the fast one, on every mesh measured). Everything runs sequentially (`Par::Seq`):
+//! (a 100 × 100 grid gets the simplicial one; the meshes of 50 000 unknowns and more that
+//! were measured all got the supernodal one, 5–35× faster there than simplicial). Everything runs sequentially (`Par::Seq`):
 //! faer parallelises sparse Cholesky only inside dense blocks, and on the machines measured
 //! this was slower than one thread.
 

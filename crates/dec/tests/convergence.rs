@@ -270,6 +270,28 @@ fn poisson_sphere_closed_surface_converges_at_second_order() {
         e1[0]
     );
     assert!(e1[0] < 1e-12 && h1[0] > 0.5);
+    // the identity behind it, on every level: p_i · (L p)_i = 2 ⋆₀ᵢ
+    for s in 1..=3 {
+        let mesh = generators::icosphere(s).unwrap();
+        let calc = Calculus::<_, Dim2>::new(&mesh).unwrap();
+        let l = calc.laplacian().unwrap();
+        let m = diag(calc.mass().unwrap().matrix());
+        let pos = mesh.positions();
+        let lp: Vec<Vec<f64>> = (0..3)
+            .map(|c| {
+                l.matrix()
+                    .apply(&pos.iter().map(|p| p[c]).collect::<Vec<_>>())
+            })
+            .collect();
+        let worst = (0..pos.len())
+            .map(|i| {
+                let radial: f64 = (0..3).map(|c| pos[i][c] * lp[c][i]).sum();
+                (radial - 2.0 * m[i]).abs() / m[i]
+            })
+            .fold(0.0f64, f64::max);
+        println!("icosphere({s}): max |p·(Lp) − 2⋆₀| / ⋆₀ = {worst:.2e}");
+        assert!(worst < 1e-10, "icosphere({s}): {worst:e}");
+    }
     let (hs, errs) = sphere_poisson_errors(2..=5, |p| p[2], |p| 2.0 * p[2]);
     let rate = report("Poisson, unit sphere, u = z (L² error)", &hs, &errs);
     // ‖z‖ = sqrt(4π/3) ≈ 2.05

@@ -8,7 +8,10 @@ use stokes_dec::*;
 
 /// A deterministic pseudo-random vector in [−1, 1].
 fn rand_vec(n: usize, seed: u64) -> Vec<f64> {
-    let mut s = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407) | 1;
+    let mut s = seed
+        .wrapping_mul(6364136223846793005)
+        .wrapping_add(1442695040888963407)
+        | 1;
     (0..n)
         .map(|_| {
             s ^= s << 13;
@@ -28,17 +31,27 @@ fn assert_zero(m: &Matrix, what: &str) {
 fn assert_close(a: &Matrix, b: &Matrix, tol: f64, what: &str) {
     let (da, db) = (a.to_dense(), b.to_dense());
     assert_eq!(da.len(), db.len(), "{what}: rows");
-    let scale = da.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs())).max(1.0);
+    let scale = da
+        .iter()
+        .flatten()
+        .fold(0.0f64, |m, v| m.max(v.abs()))
+        .max(1.0);
     for (i, (ra, rb)) in da.iter().zip(&db).enumerate() {
         for (j, (x, y)) in ra.iter().zip(rb).enumerate() {
-            assert!((x - y).abs() <= tol * scale, "{what}: ({i}, {j}) {x} vs {y}");
+            assert!(
+                (x - y).abs() <= tol * scale,
+                "{what}: ({i}, {j}) {x} vs {y}"
+            );
         }
     }
 }
 
 fn surface_identities<G: Geometry>(calc: &Calculus<G, Dim2>, name: &str) {
     // d∘d = 0 and d̃∘d̃ = 0, exactly
-    assert_zero((&calc.d::<D1>().unwrap() * &calc.d::<D0>().unwrap()).matrix(), name);
+    assert_zero(
+        (&calc.d::<D1>().unwrap() * &calc.d::<D0>().unwrap()).matrix(),
+        name,
+    );
     assert_zero(
         (&calc.dual_d::<D1>().unwrap() * &calc.dual_d::<D0>().unwrap()).matrix(),
         name,
@@ -46,9 +59,24 @@ fn surface_identities<G: Geometry>(calc: &Calculus<G, Dim2>, name: &str) {
     // ⋆̃⋆ = (−1)^{k(n−k)}
     let one = |k: usize| if k * (2 - k) % 2 == 0 { 1.0 } else { -1.0 };
     let checks: [(Matrix, f64); 3] = [
-        ((&calc.dual_star::<D2>().unwrap() * &calc.star::<D0>().unwrap()).matrix().clone(), one(0)),
-        ((&calc.dual_star::<D1>().unwrap() * &calc.star::<D1>().unwrap()).matrix().clone(), one(1)),
-        ((&calc.dual_star::<D0>().unwrap() * &calc.star::<D2>().unwrap()).matrix().clone(), one(2)),
+        (
+            (&calc.dual_star::<D2>().unwrap() * &calc.star::<D0>().unwrap())
+                .matrix()
+                .clone(),
+            one(0),
+        ),
+        (
+            (&calc.dual_star::<D1>().unwrap() * &calc.star::<D1>().unwrap())
+                .matrix()
+                .clone(),
+            one(1),
+        ),
+        (
+            (&calc.dual_star::<D0>().unwrap() * &calc.star::<D2>().unwrap())
+                .matrix()
+                .clone(),
+            one(2),
+        ),
     ];
     for (m, s) in checks {
         for v in m.diagonal().expect("diagonal stays diagonal") {
@@ -56,7 +84,13 @@ fn surface_identities<G: Geometry>(calc: &Calculus<G, Dim2>, name: &str) {
         }
     }
     // δ = (−1)^{n(k+1)+1} ⋆̃ d̃ ⋆, and δ is the adjoint of d
-    let sign = |k: usize| if (2 * (k + 1) + 1) % 2 == 0 { 1.0 } else { -1.0 };
+    let sign = |k: usize| {
+        if (2 * (k + 1) + 1) % 2 == 0 {
+            1.0
+        } else {
+            -1.0
+        }
+    };
     let formula1 = &(&calc.dual_star::<D2>().unwrap() * &calc.dual_d::<D1>().unwrap())
         * &calc.star::<D1>().unwrap();
     assert_close(
@@ -80,25 +114,49 @@ fn surface_identities<G: Geometry>(calc: &Calculus<G, Dim2>, name: &str) {
         name,
     );
     for seed in 0..3 {
-        let a = calc.form::<D0, Primal>(rand_vec(calc.num_cells(0), seed)).unwrap();
-        let b = calc.form::<D1, Primal>(rand_vec(calc.num_cells(1), seed + 10)).unwrap();
-        let c = calc.form::<D2, Primal>(rand_vec(calc.num_cells(2), seed + 20)).unwrap();
+        let a = calc
+            .form::<D0, Primal>(rand_vec(calc.num_cells(0), seed))
+            .unwrap();
+        let b = calc
+            .form::<D1, Primal>(rand_vec(calc.num_cells(1), seed + 10))
+            .unwrap();
+        let c = calc
+            .form::<D2, Primal>(rand_vec(calc.num_cells(2), seed + 20))
+            .unwrap();
         let d0 = calc.d::<D0>().unwrap();
         let d1 = calc.d::<D1>().unwrap();
         let lhs = calc.inner(&(&d0 * &a), &b).unwrap();
-        let rhs = calc.inner(&a, &(&calc.codifferential::<D1>().unwrap() * &b)).unwrap();
-        assert!((lhs - rhs).abs() <= 1e-10 * lhs.abs().max(1.0), "{name}: ⟨dα,β⟩ {lhs} ⟨α,δβ⟩ {rhs}");
+        let rhs = calc
+            .inner(&a, &(&calc.codifferential::<D1>().unwrap() * &b))
+            .unwrap();
+        assert!(
+            (lhs - rhs).abs() <= 1e-10 * lhs.abs().max(1.0),
+            "{name}: ⟨dα,β⟩ {lhs} ⟨α,δβ⟩ {rhs}"
+        );
         let lhs = calc.inner(&(&d1 * &b), &c).unwrap();
-        let rhs = calc.inner(&b, &(&calc.codifferential::<D2>().unwrap() * &c)).unwrap();
-        assert!((lhs - rhs).abs() <= 1e-10 * lhs.abs().max(1.0), "{name}: ⟨dβ,γ⟩ {lhs} ⟨β,δγ⟩ {rhs}");
+        let rhs = calc
+            .inner(&b, &(&calc.codifferential::<D2>().unwrap() * &c))
+            .unwrap();
+        assert!(
+            (lhs - rhs).abs() <= 1e-10 * lhs.abs().max(1.0),
+            "{name}: ⟨dβ,γ⟩ {lhs} ⟨β,δγ⟩ {rhs}"
+        );
         // Δ is positive semidefinite for the Hodge inner products
         let lap1 = calc.laplace_de_rham::<D1>().unwrap();
-        assert!(calc.inner(&b, &(&lap1 * &b)).unwrap() >= -1e-10, "{name}: Δ₁ not PSD");
+        assert!(
+            calc.inner(&b, &(&lap1 * &b)).unwrap() >= -1e-10,
+            "{name}: Δ₁ not PSD"
+        );
         let lap0 = calc.laplace_de_rham::<D0>().unwrap();
-        assert!(calc.inner(&a, &(&lap0 * &a)).unwrap() >= -1e-10, "{name}: Δ₀ not PSD");
+        assert!(
+            calc.inner(&a, &(&lap0 * &a)).unwrap() >= -1e-10,
+            "{name}: Δ₀ not PSD"
+        );
     }
     // Δ₀ kills constants; the bare Laplacian is ⋆₀Δ₀
-    let ones = calc.form::<D0, Primal>(vec![1.0; calc.num_cells(0)]).unwrap();
+    let ones = calc
+        .form::<D0, Primal>(vec![1.0; calc.num_cells(0)])
+        .unwrap();
     assert!((&calc.laplace_de_rham::<D0>().unwrap() * &ones).max_abs() < 1e-10);
     assert_close(
         calc.laplacian().unwrap().matrix(),
@@ -108,7 +166,10 @@ fn surface_identities<G: Geometry>(calc: &Calculus<G, Dim2>, name: &str) {
     );
 }
 
-fn jitter(m: stokes_complex::Embedded<SurfaceMesh>, amount: f64) -> stokes_complex::Embedded<SurfaceMesh> {
+fn jitter(
+    m: stokes_complex::Embedded<SurfaceMesh>,
+    amount: f64,
+) -> stokes_complex::Embedded<SurfaceMesh> {
     let (mesh, pos) = m.into_parts();
     let r = rand_vec(3 * pos.len(), 99);
     let pos = pos
@@ -136,20 +197,30 @@ fn flat_torus(n: usize) -> Intrinsic<SurfaceMesh> {
 
 #[test]
 fn identities_on_surfaces() {
-    surface_identities(&Calculus::<_, Dim2>::new(generators::icosphere(2).unwrap()).unwrap(), "icosphere");
+    surface_identities(
+        &Calculus::<_, Dim2>::new(generators::icosphere(2).unwrap()).unwrap(),
+        "icosphere",
+    );
     // UV tori and ring disks have cyclic quads, whose diagonals get ⋆₁ = 0 (cot α + cot β = 0):
     // jitter them so that every star is invertible
     let torus = jitter(generators::torus(1.0, 0.4, 16, 10).unwrap(), 0.01);
     surface_identities(&Calculus::<_, Dim2>::new(torus).unwrap(), "jittered torus");
     let disk = jitter(generators::disk(4, 12).unwrap(), 0.005);
     surface_identities(&Calculus::<_, Dim2>::new(disk).unwrap(), "jittered disk");
-    surface_identities(&Calculus::<_, Dim2>::new(CubicalComplex::grid(&[5, 4], 0.5).unwrap()).unwrap(), "pixel grid");
+    surface_identities(
+        &Calculus::<_, Dim2>::new(CubicalComplex::grid(&[5, 4], 0.5).unwrap()).unwrap(),
+        "pixel grid",
+    );
     let vol = BinaryVolume::from_fn([3, 3, 2], |x, y, _| x + y < 4).unwrap();
     surface_identities(
-        &Calculus::<_, Dim2>::new(DigitalSurface::new(&vol, 1.0, Adjacency::Object6).unwrap()).unwrap(),
+        &Calculus::<_, Dim2>::new(DigitalSurface::new(&vol, 1.0, Adjacency::Object6).unwrap())
+            .unwrap(),
         "digital surface",
     );
-    surface_identities(&Calculus::<_, Dim2>::new(flat_torus(6)).unwrap(), "flat torus");
+    surface_identities(
+        &Calculus::<_, Dim2>::new(flat_torus(6)).unwrap(),
+        "flat torus",
+    );
     surface_identities(
         &Calculus::<_, Dim2>::with_dual(generators::icosphere(1).unwrap(), Barycentric).unwrap(),
         "barycentric icosphere",
@@ -163,18 +234,40 @@ fn identities_on_volumes() {
     let bary = Calculus::<_, Dim3>::with_dual(&cube, Barycentric).unwrap();
     let grid = Calculus::<_, Dim3>::new(CubicalComplex::grid(&[3, 2, 2], 1.0).unwrap()).unwrap();
     fn check<G: Geometry>(calc: &Calculus<G, Dim3>, name: &str) {
-        assert_zero((&calc.d::<D1>().unwrap() * &calc.d::<D0>().unwrap()).matrix(), name);
-        assert_zero((&calc.d::<D2>().unwrap() * &calc.d::<D1>().unwrap()).matrix(), name);
-        assert_zero((&calc.dual_d::<D1>().unwrap() * &calc.dual_d::<D0>().unwrap()).matrix(), name);
-        assert_zero((&calc.dual_d::<D2>().unwrap() * &calc.dual_d::<D1>().unwrap()).matrix(), name);
-        let b = calc.form::<D1, Primal>(rand_vec(calc.num_cells(1), 3)).unwrap();
-        let c = calc.form::<D2, Primal>(rand_vec(calc.num_cells(2), 4)).unwrap();
-        let t = calc.form::<D3, Primal>(rand_vec(calc.num_cells(3), 5)).unwrap();
+        assert_zero(
+            (&calc.d::<D1>().unwrap() * &calc.d::<D0>().unwrap()).matrix(),
+            name,
+        );
+        assert_zero(
+            (&calc.d::<D2>().unwrap() * &calc.d::<D1>().unwrap()).matrix(),
+            name,
+        );
+        assert_zero(
+            (&calc.dual_d::<D1>().unwrap() * &calc.dual_d::<D0>().unwrap()).matrix(),
+            name,
+        );
+        assert_zero(
+            (&calc.dual_d::<D2>().unwrap() * &calc.dual_d::<D1>().unwrap()).matrix(),
+            name,
+        );
+        let b = calc
+            .form::<D1, Primal>(rand_vec(calc.num_cells(1), 3))
+            .unwrap();
+        let c = calc
+            .form::<D2, Primal>(rand_vec(calc.num_cells(2), 4))
+            .unwrap();
+        let t = calc
+            .form::<D3, Primal>(rand_vec(calc.num_cells(3), 5))
+            .unwrap();
         let lhs = calc.inner(&(&calc.d::<D1>().unwrap() * &b), &c).unwrap();
-        let rhs = calc.inner(&b, &(&calc.codifferential::<D2>().unwrap() * &c)).unwrap();
+        let rhs = calc
+            .inner(&b, &(&calc.codifferential::<D2>().unwrap() * &c))
+            .unwrap();
         assert!((lhs - rhs).abs() <= 1e-10 * lhs.abs().max(1.0), "{name}");
         let lhs = calc.inner(&(&calc.d::<D2>().unwrap() * &c), &t).unwrap();
-        let rhs = calc.inner(&c, &(&calc.codifferential::<D3>().unwrap() * &t)).unwrap();
+        let rhs = calc
+            .inner(&c, &(&calc.codifferential::<D3>().unwrap() * &t))
+            .unwrap();
         assert!((lhs - rhs).abs() <= 1e-10 * lhs.abs().max(1.0), "{name}");
         // ⋆̃⋆ = (−1)^{k(3−k)} = +1 in dimension 3
         let m = &calc.dual_star::<D2>().unwrap() * &calc.star::<D1>().unwrap();
@@ -183,7 +276,10 @@ fn identities_on_volumes() {
         }
     }
     // the Kuhn cube has zero circumcentric dual volumes on some cells: only d-identities there
-    assert_zero((&calc.d::<D2>().unwrap() * &calc.d::<D1>().unwrap()).matrix(), "tets");
+    assert_zero(
+        (&calc.d::<D2>().unwrap() * &calc.d::<D1>().unwrap()).matrix(),
+        "tets",
+    );
     check(&bary, "barycentric tets");
     check(&grid, "voxel grid");
 }
@@ -200,12 +296,18 @@ fn geometric_stokes() {
     };
     let curl = [a[2][1] - a[1][2], a[0][2] - a[2][0], a[1][0] - a[0][1]];
     let dot = |u: [f64; 3], v: [f64; 3]| u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
-    for mesh in [generators::icosphere(2).unwrap(), generators::torus(1.0, 0.3, 12, 8).unwrap()] {
+    for mesh in [
+        generators::icosphere(2).unwrap(),
+        generators::torus(1.0, 0.3, 12, 8).unwrap(),
+    ] {
         let calc = Calculus::<_, Dim2>::new(&mesh).unwrap();
         let omega: Vec<f64> = (0..mesh.num_cells(1))
             .map(|e| {
                 let v = mesh.cell_vertices(1, e);
-                let (p, q) = (mesh.vertex_position(v[0] as usize), mesh.vertex_position(v[1] as usize));
+                let (p, q) = (
+                    mesh.vertex_position(v[0] as usize),
+                    mesh.vertex_position(v[1] as usize),
+                );
                 let mid = std::array::from_fn(|i| 0.5 * (p[i] + q[i]));
                 dot(f(mid), std::array::from_fn(|i| q[i] - p[i])) // exact for linear F
             })
@@ -224,20 +326,33 @@ fn geometric_stokes() {
     let beta: Vec<f64> = (0..cube.num_cells(2))
         .map(|t| {
             let v = cube.cell_vertices(2, t);
-            let p: Vec<[f64; 3]> = v.iter().map(|&i| cube.vertex_position(i as usize)).collect();
+            let p: Vec<[f64; 3]> = v
+                .iter()
+                .map(|&i| cube.vertex_position(i as usize))
+                .collect();
             let centroid = std::array::from_fn(|i| (p[0][i] + p[1][i] + p[2][i]) / 3.0);
             dot(f(centroid), cube.face_vector_area(t)) // exact for linear B
         })
         .collect();
     let d_beta = &calc.d::<D2>().unwrap() * &calc.form::<D2, Primal>(beta).unwrap();
     for (t, &v) in d_beta.values().iter().enumerate() {
-        let q: Vec<[f64; 3]> = cube.cell_vertices(3, t).iter().map(|&i| cube.vertex_position(i as usize)).collect();
-        let e: Vec<[f64; 3]> = (1..4).map(|i| std::array::from_fn(|x| q[i][x] - q[0][x])).collect();
+        let q: Vec<[f64; 3]> = cube
+            .cell_vertices(3, t)
+            .iter()
+            .map(|&i| cube.vertex_position(i as usize))
+            .collect();
+        let e: Vec<[f64; 3]> = (1..4)
+            .map(|i| std::array::from_fn(|x| q[i][x] - q[0][x]))
+            .collect();
         let vol = (e[0][0] * (e[1][1] * e[2][2] - e[1][2] * e[2][1])
             - e[0][1] * (e[1][0] * e[2][2] - e[1][2] * e[2][0])
             + e[0][2] * (e[1][0] * e[2][1] - e[1][1] * e[2][0]))
             / 6.0;
-        assert!((v - div * vol).abs() < 1e-12, "tet {t}: {v} vs {}", div * vol);
+        assert!(
+            (v - div * vol).abs() < 1e-12,
+            "tet {t}: {v} vs {}",
+            div * vol
+        );
     }
 }
 
@@ -248,10 +363,17 @@ fn mismatches_are_errors() {
     let fa = a.zero_form::<D0, Primal>();
     let db = b.d::<D0>().unwrap();
     assert!(matches!(db.apply(&fa), Err(DecError::WrongComplex { .. })));
-    assert!(matches!(db.compose(&a.identity()), Err(DecError::WrongComplex { .. })));
+    assert!(matches!(
+        db.compose(&a.identity()),
+        Err(DecError::WrongComplex { .. })
+    ));
     assert!(matches!(
         a.form::<D1, Primal>(vec![0.0; 3]),
-        Err(DecError::LengthMismatch { expected: 120, got: 3, .. })
+        Err(DecError::LengthMismatch {
+            expected: 120,
+            got: 3,
+            ..
+        })
     ));
     assert!(matches!(
         a.form::<D0, Primal>(vec![f64::NAN; 42]),
@@ -259,14 +381,21 @@ fn mismatches_are_errors() {
     ));
     assert!(matches!(
         Calculus::<_, Dim3>::new(generators::icosphere(1).unwrap()),
-        Err(DecError::DimensionMismatch { expected: 3, got: 2 })
+        Err(DecError::DimensionMismatch {
+            expected: 3,
+            got: 2
+        })
     ));
     // a user-written operator composes like a built-in one
-    let twice: Operator<Primal1, Primal1> =
-        a.operator(Matrix::Diagonal(vec![2.0; a.num_cells(1)])).unwrap();
+    let twice: Operator<Primal1, Primal1> = a
+        .operator(Matrix::Diagonal(vec![2.0; a.num_cells(1)]))
+        .unwrap();
     let f = a.form::<D0, Primal>(rand_vec(42, 1)).unwrap();
     let g = &(&twice * &a.d::<D0>().unwrap()) * &f;
     let h = 2.0 * &(&a.d::<D0>().unwrap() * &f);
     assert_eq!(g, h);
-    assert!(a.operator::<Primal0, Primal1>(Matrix::Diagonal(vec![1.0; 5])).is_err());
+    assert!(
+        a.operator::<Primal0, Primal1>(Matrix::Diagonal(vec![1.0; 5]))
+            .is_err()
+    );
 }

@@ -17,7 +17,10 @@ fn mesh(pos: Vec<[f64; 3]>, tris: &[[u32; 3]]) -> Embedded<SurfaceMesh> {
 #[test]
 fn equilateral_triangle_closed_forms() {
     let h = 3f64.sqrt() / 2.0;
-    let m = mesh(vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.5, h, 0.0]], &[[0, 1, 2]]);
+    let m = mesh(
+        vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.5, h, 0.0]],
+        &[[0, 1, 2]],
+    );
     let calc = Calculus::<_, Dim2>::new(&m).unwrap();
     let cot60 = 1.0 / 3f64.sqrt();
     for w in diag(&calc.star::<D1>().unwrap()) {
@@ -41,7 +44,12 @@ fn equilateral_triangle_closed_forms() {
 fn square_of_two_right_triangles() {
     // the diagonal (0,2) is opposite two right angles: ⋆₁ = 0 there, kept (not clamped)
     let m = mesh(
-        vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]],
+        vec![
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [1.0, 1.0, 0.0],
+            [0.0, 1.0, 0.0],
+        ],
         &[[0, 1, 2], [0, 2, 3]],
     );
     let calc = Calculus::<_, Dim2>::new(&m).unwrap();
@@ -51,7 +59,10 @@ fn square_of_two_right_triangles() {
         let want = if v == [0, 2] { 0.0 } else { 0.5 }; // ½ cot 45° on the sides
         assert!((star1[e] - want).abs() < 1e-15, "edge {v:?}: {}", star1[e]);
     }
-    assert!(matches!(calc.star_inv::<D1>(), Err(DecError::DegenerateDualCell { k: 1, .. })));
+    assert!(matches!(
+        calc.star_inv::<D1>(),
+        Err(DecError::DegenerateDualCell { k: 1, .. })
+    ));
     // barycentric: area/3 per triangle at each vertex; mixed: right triangles are not obtuse
     let bary = Calculus::<_, Dim2>::with_dual(&m, Barycentric).unwrap();
     let want = [1.0 / 3.0, 1.0 / 6.0, 1.0 / 3.0, 1.0 / 6.0];
@@ -64,7 +75,10 @@ fn square_of_two_right_triangles() {
 
 #[test]
 fn mixed_voronoi_on_an_obtuse_triangle() {
-    let m = mesh(vec![[0.0, 0.0, 0.0], [4.0, 0.0, 0.0], [2.0, 0.5, 0.0]], &[[0, 1, 2]]);
+    let m = mesh(
+        vec![[0.0, 0.0, 0.0], [4.0, 0.0, 0.0], [2.0, 0.5, 0.0]],
+        &[[0, 1, 2]],
+    );
     let area = 1.0;
     let mixed = Calculus::<_, Dim2>::with_dual(&m, MixedVoronoi).unwrap();
     let a = diag(&mixed.mass().unwrap());
@@ -73,8 +87,14 @@ fn mixed_voronoi_on_an_obtuse_triangle() {
     let circ = diag(&Calculus::<_, Dim2>::new(&m).unwrap().mass().unwrap());
     assert!(circ[0] < 0.0 || circ[1] < 0.0 || circ.iter().sum::<f64>() > 0.0);
     assert!((circ.iter().sum::<f64>() - area).abs() < 1e-13);
-    assert!(matches!(mixed.star::<D1>(), Err(DecError::Unsupported { .. })));
-    assert!(matches!(mixed.laplacian(), Err(DecError::Unsupported { .. })));
+    assert!(matches!(
+        mixed.star::<D1>(),
+        Err(DecError::Unsupported { .. })
+    ));
+    assert!(matches!(
+        mixed.laplacian(),
+        Err(DecError::Unsupported { .. })
+    ));
 }
 
 /// A near-equilateral planar patch (well centred: every angle acute) and, for each interior
@@ -92,7 +112,11 @@ fn well_centred_duals_are_voronoi_cells() {
     };
     for j in 0..n {
         for i in 0..n {
-            pos.push([i as f64 + 0.5 * j as f64 + jitter(), j as f64 * 0.75f64.sqrt() + jitter(), 0.0]);
+            pos.push([
+                i as f64 + 0.5 * j as f64 + jitter(),
+                j as f64 * 0.75f64.sqrt() + jitter(),
+                0.0,
+            ]);
         }
     }
     let v = |i: usize, j: usize| (i + n * j) as u32;
@@ -132,7 +156,12 @@ fn well_centred_duals_are_voronoi_cells() {
                 0.5 * (p[0] * q[1] - q[0] * p[1])
             })
             .sum();
-        assert!((star0[vtx] - area.abs()).abs() < 1e-12, "vertex {vtx}: {} vs {}", star0[vtx], area);
+        assert!(
+            (star0[vtx] - area.abs()).abs() < 1e-12,
+            "vertex {vtx}: {} vs {}",
+            star0[vtx],
+            area
+        );
         checked += 1;
     }
     assert_eq!(checked, (n - 2) * (n - 2));
@@ -162,7 +191,8 @@ fn pixel_grid_laplacian_is_the_five_point_stencil() {
             let want = |c: usize| {
                 if c == vid(i, j) {
                     4.0 / (sp * sp)
-                } else if [vid(i - 1, j), vid(i + 1, j), vid(i, j - 1), vid(i, j + 1)].contains(&c) {
+                } else if [vid(i - 1, j), vid(i + 1, j), vid(i, j - 1), vid(i, j + 1)].contains(&c)
+                {
                     -1.0 / (sp * sp)
                 } else {
                     0.0
@@ -186,10 +216,18 @@ fn digital_surface_stars() {
     let cube = BinaryVolume::from_fn([2, 2, 2], |_, _, _| true).unwrap();
     let s = DigitalSurface::new(&cube, 0.5, Adjacency::Object6).unwrap();
     let calc = Calculus::<_, Dim2>::new(&s).unwrap();
-    assert!(diag(&calc.star::<D1>().unwrap()).iter().all(|&w| (w - 1.0).abs() < 1e-15));
+    assert!(
+        diag(&calc.star::<D1>().unwrap())
+            .iter()
+            .all(|&w| (w - 1.0).abs() < 1e-15)
+    );
     let area: f64 = diag(&calc.mass().unwrap()).iter().sum();
     assert!((area - 24.0 * 0.25).abs() < 1e-12);
-    assert!(diag(&calc.star::<D2>().unwrap()).iter().all(|&w| (w - 4.0).abs() < 1e-12));
+    assert!(
+        diag(&calc.star::<D2>().unwrap())
+            .iter()
+            .all(|&w| (w - 4.0).abs() < 1e-12)
+    );
 }
 
 /// Σ_σ |σ| |⋆σ| = C(n, k) |M| for circumcentric duals (signed), in every degree.
@@ -199,7 +237,11 @@ fn dual_volume_identity() {
     let calc = Calculus::<_, Dim3>::new(&cube).unwrap();
     let v = calc.volumes().unwrap();
     for (k, binom) in [(0, 1.0), (1, 3.0), (2, 3.0), (3, 1.0)] {
-        let s: f64 = v.primal[k].iter().zip(v.dual[k].as_ref().unwrap()).map(|(a, b)| a * b).sum();
+        let s: f64 = v.primal[k]
+            .iter()
+            .zip(v.dual[k].as_ref().unwrap())
+            .map(|(a, b)| a * b)
+            .sum();
         assert!((s - binom * 8.0).abs() < 1e-10, "k = {k}: {s}");
     }
     let sphere = generators::icosphere(2).unwrap();
@@ -207,42 +249,79 @@ fn dual_volume_identity() {
     let v = Calculus::<_, Dim2>::new(&sphere).unwrap();
     let v = v.volumes().unwrap();
     for (k, binom) in [(0, 1.0), (1, 2.0), (2, 1.0)] {
-        let s: f64 = v.primal[k].iter().zip(v.dual[k].as_ref().unwrap()).map(|(a, b)| a * b).sum();
+        let s: f64 = v.primal[k]
+            .iter()
+            .zip(v.dual[k].as_ref().unwrap())
+            .map(|(a, b)| a * b)
+            .sum();
         assert!((s - binom * area).abs() < 1e-10, "k = {k}: {s}");
     }
 }
 
 #[test]
 fn intrinsic_equals_extrinsic() {
-    for m in [generators::icosphere(2).unwrap(), generators::disk(3, 10).unwrap()] {
+    for m in [
+        generators::icosphere(2).unwrap(),
+        generators::disk(3, 10).unwrap(),
+    ] {
         let lengths = EdgeLengths::from_embedding(&m).unwrap();
         let a = Calculus::<_, Dim2>::new(&m).unwrap();
-        let b = Calculus::<_, Dim2>::new(Intrinsic::new(m.complex().clone(), lengths).unwrap()).unwrap();
+        let b = Calculus::<_, Dim2>::new(Intrinsic::new(m.complex().clone(), lengths).unwrap())
+            .unwrap();
         for k in 0..3 {
             let (va, vb) = (a.volumes().unwrap(), b.volumes().unwrap());
-            for (x, y) in va.dual[k].as_ref().unwrap().iter().zip(vb.dual[k].as_ref().unwrap()) {
+            for (x, y) in va.dual[k]
+                .as_ref()
+                .unwrap()
+                .iter()
+                .zip(vb.dual[k].as_ref().unwrap())
+            {
                 assert!((x - y).abs() < 1e-12, "degree {k}");
             }
         }
     }
     // a metric violating the triangle inequality is an error naming the triangle
     let m = SurfaceMesh::from_triangles(3, &[[0, 1, 2]]).unwrap();
-    let bad = Intrinsic::new(m, EdgeLengths::new(&SurfaceMesh::from_triangles(3, &[[0, 1, 2]]).unwrap(), vec![1.0, 1.0, 3.0]).unwrap()).unwrap();
+    let bad = Intrinsic::new(
+        m,
+        EdgeLengths::new(
+            &SurfaceMesh::from_triangles(3, &[[0, 1, 2]]).unwrap(),
+            vec![1.0, 1.0, 3.0],
+        )
+        .unwrap(),
+    )
+    .unwrap();
     let calc = Calculus::<_, Dim2>::new(bad).unwrap();
-    assert!(matches!(calc.star::<D1>(), Err(DecError::InvalidMetric { simplex: 0, dim: 2 })));
+    assert!(matches!(
+        calc.star::<D1>(),
+        Err(DecError::InvalidMetric { simplex: 0, dim: 2 })
+    ));
 }
 
 #[test]
 fn degenerate_and_unsupported_inputs_are_errors() {
     // a zero-area triangle: the metric cannot realise it
-    let m = mesh(vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [2.0, 0.0, 0.0]], &[[0, 1, 2]]);
+    let m = mesh(
+        vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [2.0, 0.0, 0.0]],
+        &[[0, 1, 2]],
+    );
     let calc = Calculus::<_, Dim2>::new(&m).unwrap();
-    assert!(matches!(calc.mass(), Err(DecError::InvalidMetric { simplex: 0, .. })));
+    assert!(matches!(
+        calc.mass(),
+        Err(DecError::InvalidMetric { simplex: 0, .. })
+    ));
     // general polygons have no circumcentric dual
     let quad = SurfaceMesh::new(4, &FaceList::from_polygons(&[vec![0u32, 1, 2, 3]])).unwrap();
-    let q = Embedded::new(quad, vec![[0.0; 3], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]]).unwrap();
+    let q = Embedded::new(
+        quad,
+        vec![[0.0; 3], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]],
+    )
+    .unwrap();
     let calc = Calculus::<_, Dim2>::new(&q).unwrap();
-    assert!(matches!(calc.star::<D0>(), Err(DecError::Unsupported { .. })));
+    assert!(matches!(
+        calc.star::<D0>(),
+        Err(DecError::Unsupported { .. })
+    ));
     // but d needs no geometry
     assert!(calc.d::<D0>().is_ok());
 }
