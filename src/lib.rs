@@ -1,1 +1,21 @@
+//! # stokes
+//!
+//! Discrete exterior calculus on cell complexes, in one dependency: this package re-exports
+//! the crates of the workspace, each of which can also be used alone.
+//!
+//! - [`complex`] (`stokes-complex`): cell complexes with exact signed incidence, geometry,
+//!   readers, writers, generators.
+//! - [`dec`] (`stokes-dec`): typed forms and operators, Hodge stars, Laplacians, SPD solves.
+//! - [`phasefield`] (`stokes-phasefield`): the Ambrosio–Tortorelli model.
+//!
+//! ```
+//! use stokes::complex::{generators, CellComplex};
+//! use stokes::dec::{Calculus, Dim2, D0};
+//! let torus = generators::torus(1.0, 0.3, 24, 12).unwrap();
+//! let calc = Calculus::<_, Dim2>::new(&torus).unwrap();
+//! assert_eq!(calc.d::<D0>().unwrap().matrix().nrows(), torus.num_cells(1));
+//! ```
+
 pub use stokes_complex as complex;
+pub use stokes_dec as dec;
+pub use stokes_phasefield as phasefield;

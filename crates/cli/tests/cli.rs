@@ -245,7 +245,7 @@ fn images_and_volumes() {
 
 #[test]
 fn every_subcommand_help_has_an_example() {
-    for sub in ["info", "convert"] {
+    for sub in ["info", "convert", "operator"] {
         let out = stokes(&[sub, "--help"]);
         assert!(out.status.success());
         assert!(
@@ -253,4 +253,52 @@ fn every_subcommand_help_has_an_example() {
             "{sub}"
         );
     }
+}
+
+#[test]
+fn operators_as_matrix_market() {
+    let out = tmp("L.mtx");
+    let cells = tmp("L.cells");
+    let v = json(&[
+        "operator", "--builtin", "sphere", "--op", "laplacian", "--out", out.to_str().unwrap(),
+        "--cells", cells.to_str().unwrap(), "--json",
+    ]);
+    assert_eq!(v["rows"], 642);
+    assert_eq!(v["diagonal"], false);
+    let (nr, nc, entries) = io::mtx::read_coordinate(&std::fs::read(&out).unwrap()).unwrap();
+    assert_eq!((nr, nc), (642, 642));
+    // rows of the bare Laplacian sum to zero
+    let mut sums = vec![0.0; nr];
+    for (i, _, x) in entries {
+        sums[i] += x;
+    }
+    assert!(sums.iter().all(|s| s.abs() < 1e-12));
+    let text = std::fs::read_to_string(&cells).unwrap();
+    assert_eq!(text.lines().filter(|l| !l.starts_with('#')).count(), 2 * 642);
+    // d0 rows are edges "a b" with a < b, entries −1 at a and +1 at b
+    let d0 = tmp("d0.mtx");
+    let dc = tmp("d0.cells");
+    json(&["operator", "--builtin", "disk", "--op", "d0", "--out", d0.to_str().unwrap(), "--cells", dc.to_str().unwrap(), "--json"]);
+    let (_, _, e) = io::mtx::read_coordinate(&std::fs::read(&d0).unwrap()).unwrap();
+    let text = std::fs::read_to_string(&dc).unwrap();
+    let edges: Vec<Vec<usize>> = text
+        .lines()
+        .skip(1)
+        .take_while(|l| !l.starts_with('#'))
+        .map(|l| l.split(' ').map(|t| t.parse().unwrap()).collect())
+        .collect();
+    for (r, c, x) in e {
+        let want = if c == edges[r][0] { -1.0 } else { 1.0 };
+        assert_eq!(x, want);
+    }
+    // mixed exists for the mass only; degrees out of range are errors
+    let m = tmp("M.mtx");
+    json(&["operator", "--builtin", "sphere", "--op", "mass", "--dual", "mixed", "--out", m.to_str().unwrap(), "--json"]);
+    fails(&["operator", "--builtin", "sphere", "--op", "star1", "--dual", "mixed", "--out", m.to_str().unwrap()]);
+    fails(&["operator", "--builtin", "sphere", "--op", "star3", "--out", m.to_str().unwrap()]);
+    fails(&["operator", "--builtin", "sphere", "--op", "frobnicate", "--out", m.to_str().unwrap()]);
+    // tetrahedral meshes and images work too
+    json(&["operator", "--builtin", "cube-tets", "--op", "star3", "--out", m.to_str().unwrap(), "--json"]);
+    let out = stokes(&["operator", "--list"]);
+    assert!(String::from_utf8_lossy(&out.stdout).contains("hodge-laplacian"));
 }

@@ -206,32 +206,7 @@ pub fn assemble(
             got: positions.len(),
         });
     }
-    assemble_with(n_vertices, triangles, |t, tri| {
-        let p = [
-            positions[tri[0] as usize],
-            positions[tri[1] as usize],
-            positions[tri[2] as usize],
-        ];
-        extrinsic_geometry(p).ok_or_else(|| {
-            for &v in &tri {
-                let x = positions[v as usize];
-                if !(x[0].is_finite() && x[1].is_finite() && x[2].is_finite()) {
-                    return DecError::NonFinite {
-                        what: "positions",
-                        index: v as usize,
-                    };
-                }
-            }
-            let e1 = sub(p[0], p[2]);
-            let e2 = sub(p[1], p[0]);
-            let c = cross(e1, e2);
-            DecError::DegenerateCell {
-                k: 2,
-                cell: t,
-                volume: 0.5 * dot(c, c).sqrt(),
-            }
-        })
-    })
+    assemble_with(n_vertices, triangles, Extrinsic { positions })
 }
 
 /// The same as [`assemble`] from edge lengths instead of positions (the intrinsic cotangent
@@ -264,20 +239,80 @@ pub fn assemble_intrinsic(
             got: corner_opposite_lengths.len(),
         });
     }
-    assemble_with(n_vertices, triangles, |t, _| {
-        intrinsic_geometry(corner_opposite_lengths[t]).map_err(|f| match f {
-            IntrinsicFailure::NonFinite => DecError::NonFinite {
+    assemble_with(
+        n_vertices,
+        triangles,
+        Intrinsic {
+            lengths: corner_opposite_lengths,
+        },
+    )
+}
+
+/// Where the per-triangle geometry comes from.
+trait TriangleSource {
+    /// The geometry of triangle `t`, or `None` if it is unusable.
+    fn geometry(&self, t: usize, tri: [u32; 3]) -> Option<TriangleGeometry>;
+    /// Why triangle `t` is unusable (only called after `geometry` returned `None`).
+    fn error(&self, t: usize, tri: [u32; 3]) -> DecError;
+}
+
+struct Extrinsic<'a> {
+    positions: &'a [[f64; 3]],
+}
+
+impl TriangleSource for Extrinsic<'_> {
+    #[inline(always)]
+    fn geometry(&self, _: usize, tri: [u32; 3]) -> Option<TriangleGeometry> {
+        extrinsic_geometry(tri.map(|v| self.positions[v as usize]))
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn error(&self, t: usize, tri: [u32; 3]) -> DecError {
+        let p = tri.map(|v| self.positions[v as usize]);
+        for (&v, x) in tri.iter().zip(&p) {
+            if !(x[0].is_finite() && x[1].is_finite() && x[2].is_finite()) {
+                return DecError::NonFinite {
+                    what: "positions",
+                    index: v as usize,
+                };
+            }
+        }
+        let c = cross(sub(p[0], p[2]), sub(p[1], p[0]));
+        DecError::DegenerateCell {
+            k: 2,
+            cell: t,
+            volume: 0.5 * dot(c, c).sqrt(),
+        }
+    }
+}
+
+struct Intrinsic<'a> {
+    lengths: &'a [[f64; 3]],
+}
+
+impl TriangleSource for Intrinsic<'_> {
+    #[inline(always)]
+    fn geometry(&self, t: usize, _: [u32; 3]) -> Option<TriangleGeometry> {
+        intrinsic_geometry(self.lengths[t]).ok()
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn error(&self, t: usize, _: [u32; 3]) -> DecError {
+        match intrinsic_geometry(self.lengths[t]) {
+            Err(IntrinsicFailure::NonFinite) => DecError::NonFinite {
                 what: "corner_opposite_lengths",
                 index: t,
             },
-            IntrinsicFailure::Invalid => DecError::InvalidMetric { simplex: t, dim: 2 },
-            IntrinsicFailure::Degenerate(area) => DecError::DegenerateCell {
+            Err(IntrinsicFailure::Degenerate(area)) => DecError::DegenerateCell {
                 k: 2,
                 cell: t,
                 volume: area,
             },
-        })
-    })
+            _ => DecError::InvalidMetric { simplex: t, dim: 2 },
+        }
+    }
 }
 
 /// Checks every index and counts, per vertex, the triangle edges at which it is the smaller
@@ -291,9 +326,11 @@ fn validate_and_count(n_vertices: usize, triangles: &[[u32; 3]]) -> Result<Vec<u
         if max >= n_vertices || a == b || b == c || a == c {
             return Err(triangle_error(n_vertices, t, *tri));
         }
-        count[a.min(b) as usize] += 1;
-        count[b.min(c) as usize] += 1;
-        count[c.min(a) as usize] += 1;
+        // The smallest vertex is the smaller end of two edges, the middle one of one.
+        let min = a.min(b).min(c);
+        let mid = a ^ b ^ c ^ min ^ (max as u32);
+        count[min as usize] += 2;
+        count[mid as usize] += 1;
     }
     Ok(count)
 }
@@ -318,26 +355,13 @@ fn triangle_error(n_vertices: usize, t: usize, tri: [u32; 3]) -> DecError {
     ComplexError::RepeatedVertex { cell: t, vertex }.into()
 }
 
-/// Per-vertex accumulators, kept together so that a triangle touches one cache line per
-/// corner: the Laplacian diagonal and the three masses.
-#[derive(Clone, Copy, Default)]
-struct VertexSums {
-    diagonal: f64,
-    barycentric: f64,
-    voronoi: f64,
-    circumcentric: f64,
-}
-
-/// The shared pipeline; `geometry(t, triangle)` computes (and validates) one triangle.
+/// The shared pipeline.
 #[inline(always)]
-fn assemble_with<G>(
+fn assemble_with<S: TriangleSource>(
     n_vertices: usize,
     triangles: &[[u32; 3]],
-    mut geometry: G,
-) -> Result<CotanMatrices, DecError>
-where
-    G: FnMut(usize, [u32; 3]) -> Result<TriangleGeometry, DecError>,
-{
+    source: S,
+) -> Result<CotanMatrices, DecError> {
     let n = n_vertices;
     let n_slots = 3 * triangles.len();
 
@@ -351,57 +375,78 @@ where
     }
     debug_assert_eq!(running, n_slots);
 
-    // 2. Geometry, masses, diagonal, and the scatter of the strictly lower triangle.
-    let mut rows = vec![0u32; n_slots];
-    let mut vals = vec![0f64; n_slots];
-    let mut sums = vec![VertexSums::default(); n];
-    for (t, &tri) in triangles.iter().enumerate() {
-        let g = geometry(t, tri)?;
-        let third = g.area * (1.0 / 3.0);
-        let half = 0.5 * g.area;
-        let quarter = 0.25 * g.area;
-        let obtuse = g.cot[0] < 0.0 || g.cot[1] < 0.0 || g.cot[2] < 0.0;
-        for i in 0..3 {
-            let j = (i + 1) % 3;
-            let k = (i + 2) % 3;
-            // Edge (tri[j], tri[k]) is opposite corner i.
-            let w = 0.5 * g.cot[i];
-            let (vj, vk) = (tri[j], tri[k]);
-            let (lo, hi) = if vj < vk { (vj, vk) } else { (vk, vj) };
-            let slot = bucket[lo as usize] - 1;
-            bucket[lo as usize] = slot;
-            rows[slot] = hi;
-            vals[slot] = w;
-
-            let circ = 0.125 * (g.sq[k] * g.cot[k] + g.sq[j] * g.cot[j]);
-            let voronoi = if !obtuse {
-                circ
-            } else if g.cot[i] < 0.0 {
-                half
-            } else {
-                quarter
+    // 2. Geometry, masses, diagonal, and the scatter of the strictly lower triangle into
+    //    `rows`/`vals`. These two buffers become the output arrays at the end (fresh memory
+    //    is expensive: first-touch page faults cost as much as the arithmetic here), so the
+    //    rows are stored as `usize` from the start. They are allocated zeroed at the largest
+    //    size the output can have (n + 6·#triangles): the zeroed allocation hands out
+    //    untouched pages, only the part that is written is ever mapped, and the final
+    //    `shrink_to_fit` returns the rest without copying anything.
+    let capacity = n + 2 * n_slots;
+    let mut rows = vec![0usize; capacity];
+    let mut vals = vec![0f64; capacity];
+    let mut diagonal = vec![0f64; n];
+    let mut mass_barycentric = vec![0f64; n];
+    let mut mass_voronoi = vec![0f64; n];
+    let mut mass_circumcentric = vec![0f64; n];
+    {
+        // Slices of one known length let the compiler check a vertex index once for all
+        // four per-vertex arrays.
+        let diagonal = &mut diagonal[..n];
+        let mass_barycentric = &mut mass_barycentric[..n];
+        let mass_voronoi = &mut mass_voronoi[..n];
+        let mass_circumcentric = &mut mass_circumcentric[..n];
+        let rows = &mut rows[..n_slots];
+        let vals = &mut vals[..n_slots];
+        let bucket = &mut bucket[..n];
+        for (t, &tri) in triangles.iter().enumerate() {
+            let Some(g) = source.geometry(t, tri) else {
+                return Err(source.error(t, tri));
             };
-            let s = &mut sums[tri[i] as usize];
-            s.diagonal += 0.5 * (g.cot[j] + g.cot[k]);
-            s.barycentric += third;
-            s.voronoi += voronoi;
-            s.circumcentric += circ;
+            let w = [0.5 * g.cot[0], 0.5 * g.cot[1], 0.5 * g.cot[2]];
+            // |e_i|² cot θ_i, the edge opposite corner i times the cotangent there.
+            let sc = [g.sq[0] * g.cot[0], g.sq[1] * g.cot[1], g.sq[2] * g.cot[2]];
+            let third = g.area * (1.0 / 3.0);
+            let quarter = 0.25 * g.area;
+            let obtuse = g.cot[0] < 0.0 || g.cot[1] < 0.0 || g.cot[2] < 0.0;
+            for i in 0..3 {
+                let j = (i + 1) % 3;
+                let k = (i + 2) % 3;
+                // Edge (tri[j], tri[k]) is opposite corner i.
+                let (vj, vk) = (tri[j], tri[k]);
+                let (lo, hi) = (vj.min(vk) as usize, vj.max(vk) as usize);
+                let slot = bucket[lo] - 1;
+                bucket[lo] = slot;
+                rows[slot] = hi;
+                vals[slot] = w[i];
+
+                let circ = 0.125 * (sc[j] + sc[k]);
+                let voronoi = if !obtuse {
+                    circ
+                } else if g.cot[i] < 0.0 {
+                    2.0 * quarter
+                } else {
+                    quarter
+                };
+                let v = tri[i] as usize;
+                diagonal[v] += w[j] + w[k];
+                mass_barycentric[v] += third;
+                mass_voronoi[v] += voronoi;
+                mass_circumcentric[v] += circ;
+            }
         }
     }
 
-    // 3. Sort each bucket by row, merge duplicates, compact in place; count upper entries.
-    //    `bucket[c]` becomes the start of column c's compacted lower part.
-    let mut upper = vec![0usize; n + 1];
+    // 3. Sort each bucket by row, merge duplicates, compact to the front; count the upper
+    //    entries of every column in `col_ptr`. `bucket[c]` becomes the start of column c's
+    //    compacted lower part.
+    let mut col_ptr = vec![0usize; n + 1];
     let mut write = 0usize;
     let mut long_bucket = Vec::new();
     for c in 0..n {
         let (start, end) = (bucket[c], bucket[c + 1]);
         bucket[c] = write;
-        sort_bucket(
-            &mut rows[start..end],
-            &mut vals[start..end],
-            &mut long_bucket,
-        );
+        sort_bucket(&mut rows[start..end], &mut vals[start..end], &mut long_bucket);
         let mut k = start;
         while k < end {
             let row = rows[k];
@@ -414,59 +459,81 @@ where
             rows[write] = row;
             vals[write] = acc;
             write += 1;
-            upper[row as usize] += 1;
+            col_ptr[row] += 1;
         }
     }
     bucket[n] = write;
     let n_lower = write;
 
-    // 4. Column pointers, then the final arrays in one pass over the columns.
+    // 4. `col_ptr[c]` becomes the position of column c's diagonal: its upper entries go
+    //    below it, filled downwards, its lower entries above it.
     let nnz = n + 2 * n_lower;
-    let mut col_ptr = vec![0usize; n + 1];
     let mut running = 0usize;
     for c in 0..n {
-        let len = upper[c] + 1 + (bucket[c + 1] - bucket[c]);
-        // `upper[c]` becomes the cursor for column c's upper part.
-        upper[c] = running;
-        running += len;
-        col_ptr[c + 1] = running;
+        let n_upper = col_ptr[c];
+        col_ptr[c] = running + n_upper;
+        running += n_upper + 1 + (bucket[c + 1] - bucket[c]);
     }
+    col_ptr[n] = running;
     debug_assert_eq!(running, nnz);
-    let mut row_idx = vec![0usize; nnz];
-    let mut values = vec![0f64; nnz];
-    let mut mass_barycentric = vec![0f64; n];
-    let mut mass_voronoi = vec![0f64; n];
-    let mut mass_circumcentric = vec![0f64; n];
-    for c in 0..n {
-        // All upper entries of column c come from columns < c and have been written.
-        let d = upper[c];
-        let s = sums[c];
-        row_idx[d] = c;
-        values[d] = s.diagonal;
-        mass_barycentric[c] = s.barycentric;
-        mass_voronoi[c] = s.voronoi;
-        mass_circumcentric[c] = s.circumcentric;
-        let mut out = d + 1;
-        for k in bucket[c]..bucket[c + 1] {
-            let r = rows[k] as usize;
-            let v = -vals[k];
-            row_idx[out] = r;
-            values[out] = v;
-            out += 1;
-            let p = upper[r];
-            row_idx[p] = c;
-            values[p] = v;
-            upper[r] = p + 1;
-        }
-    }
 
-    let symbolic = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
+    // 5. The final arrays, in place over the compacted lower part, columns in decreasing
+    //    order. Column c is written at or after `col_ptr[c] ≥ bucket[c] + c`, and the upper
+    //    entries it sends to columns r > c land at or after the start of column c + 1 ≥
+    //    `bucket[c + 1] + c + 1`, so nothing unread is overwritten as long as each column's
+    //    lower entries are moved last to first and its diagonal is written after them.
+    //    Column r receives its upper entries from columns c < r in decreasing c, so filling
+    //    downwards from the diagonal leaves them sorted, and leaves `col_ptr[r]` at the start
+    //    of column r.
+    for c in (0..n).rev() {
+        let (start, end) = (bucket[c], bucket[c + 1]);
+        let d = col_ptr[c];
+        for k in (start..end).rev() {
+            let r = rows[k];
+            let v = -vals[k];
+            let out = d + 1 + (k - start);
+            rows[out] = r;
+            vals[out] = v;
+            let p = col_ptr[r] - 1;
+            col_ptr[r] = p;
+            rows[p] = c;
+            vals[p] = v;
+        }
+        rows[d] = c;
+        vals[d] = diagonal[c];
+    }
+    rows.truncate(nnz);
+    rows.shrink_to_fit();
+    vals.truncate(nnz);
+    vals.shrink_to_fit();
+
+    let symbolic = finish_symbolic(n, col_ptr, rows);
     Ok(CotanMatrices {
-        laplacian: SparseColMat::new(symbolic, values),
+        laplacian: SparseColMat::new(symbolic, vals),
         mass_barycentric,
         mass_voronoi,
         mass_circumcentric,
     })
+}
+
+/// Wraps the arrays built above. Debug builds (the tests) let faer check every invariant;
+/// release builds skip faer's O(nnz) re-validation, which costs as much as a tenth of the
+/// whole assembly.
+fn finish_symbolic(
+    n: usize,
+    col_ptr: Vec<usize>,
+    row_idx: Vec<usize>,
+) -> SymbolicSparseColMat<usize> {
+    if cfg!(debug_assertions) {
+        SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx)
+    } else {
+        // SAFETY: by construction `col_ptr` has n + 1 non-decreasing entries from 0 to
+        // `row_idx.len()`; every row index is a vertex (< n), and within each column the
+        // rows are strictly increasing: the upper entries come from distinct columns c < r
+        // in increasing order, then the diagonal r, then the merged (hence distinct) sorted
+        // lower rows > r. The debug branch above checks exactly this in the tests.
+        unsafe { SymbolicSparseColMat::new_unchecked(n, n, col_ptr, None, row_idx) }
+    }
 }
 
 /// Buckets longer than this (vertices of high valence) are sorted by the standard library.
@@ -477,7 +544,7 @@ const INSERTION_SORT_MAX: usize = 32;
 /// through `sort_unstable` on `(row, value)` pairs in a reused buffer so that a vertex of
 /// huge valence does not cost quadratic time.
 #[inline(always)]
-fn sort_bucket(rows: &mut [u32], vals: &mut [f64], long_bucket: &mut Vec<(u32, f64)>) {
+fn sort_bucket(rows: &mut [usize], vals: &mut [f64], long_bucket: &mut Vec<(usize, f64)>) {
     debug_assert_eq!(rows.len(), vals.len());
     if rows.len() > INSERTION_SORT_MAX {
         long_sort(rows, vals, long_bucket);
@@ -499,7 +566,7 @@ fn sort_bucket(rows: &mut [u32], vals: &mut [f64], long_bucket: &mut Vec<(u32, f
 
 #[cold]
 #[inline(never)]
-fn long_sort(rows: &mut [u32], vals: &mut [f64], buffer: &mut Vec<(u32, f64)>) {
+fn long_sort(rows: &mut [usize], vals: &mut [f64], buffer: &mut Vec<(usize, f64)>) {
     buffer.clear();
     buffer.extend(rows.iter().copied().zip(vals.iter().copied()));
     buffer.sort_unstable_by_key(|&(r, _)| r);

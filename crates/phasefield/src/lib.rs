@@ -1,0 +1,1 @@
+//! Placeholder: the Ambrosio–Tortorelli model is being written.
