@@ -598,6 +598,35 @@ impl<G: Geometry, N: Dimension> Calculus<G, N> {
         Ok(self.typed(Arc::new(m)))
     }
 
+    /// The transpose of an operator's matrix, typed by the duality between primal k-chains
+    /// and dual (n−k)-forms (a k-form's dual space is indexed by the same k-cells): the
+    /// transpose of A : Ωᵃ → Ωᵇ maps dual (n−b)-forms to dual (n−a)-forms (and dual forms to
+    /// primal ones). No sign is applied: dₖᵀ = ∂ₖ₊₁ while the dual derivative carries
+    /// (−1)ⁿ⁻ʲ. Use [`adjoint`](Self::adjoint) for the transpose with respect to the Hodge
+    /// inner products.
+    ///
+    /// ```
+    /// use stokes_dec::{Calculus, Dim2, D0, D1, Dual, Form, Operator};
+    /// let calc = Calculus::<_, Dim2>::new(stokes_complex::generators::icosphere(1).unwrap()).unwrap();
+    /// // d₀ᵀ takes dual 1-forms to dual 2-forms: −1 times the dual derivative d̃₁
+    /// let d0t: Operator<Form<D1, Dual>, Form<stokes_dec::D2, Dual>> = calc.transpose(&calc.d::<D0>().unwrap()).unwrap();
+    /// let dual = calc.dual_d::<D1>().unwrap();
+    /// assert_eq!(d0t.matrix().to_dense(), dual.matrix().scale(-1.0).to_dense());
+    /// ```
+    ///
+    /// # Errors
+    /// [`DecError::WrongComplex`] for an operator of another calculus.
+    pub fn transpose<Da: InDim<N>, Pa: Primality, Db: InDim<N>, Pb: Primality>(
+        &self,
+        op: &Operator<Form<Da, Pa>, Form<Db, Pb>>,
+    ) -> Result<Operator<Form<Db::Complement, Pb::Opposite>, Form<Da::Complement, Pa::Opposite>>, DecError>
+    {
+        if op.owner() != self.id {
+            return Err(DecError::WrongComplex { what: "an operator" });
+        }
+        Ok(self.typed(Arc::new(op.matrix().transpose()?)))
+    }
+
     /// The vertices on the boundary of the complex (the vertices of its boundary facets), in
     /// increasing order: where Dirichlet conditions go.
     pub fn boundary_vertices(&self) -> Vec<usize> {

@@ -126,6 +126,76 @@ fn extrinsic_geometry(p: [[f64; 3]; 3]) -> Option<TriangleGeometry> {
     })
 }
 
+/// Two lanes of `f64`, for computing the geometry of two triangles at once: written lane by
+/// lane so that the compiler maps it to packed SSE2 arithmetic. Each lane performs exactly the
+/// operations of [`extrinsic_geometry`], in the same order, so results are bit-identical.
+type Lanes = [f64; 2];
+
+#[inline(always)]
+fn lsub(a: Lanes, b: Lanes) -> Lanes {
+    [a[0] - b[0], a[1] - b[1]]
+}
+
+#[inline(always)]
+fn lmul(a: Lanes, b: Lanes) -> Lanes {
+    [a[0] * b[0], a[1] * b[1]]
+}
+
+#[inline(always)]
+fn ladd(a: Lanes, b: Lanes) -> Lanes {
+    [a[0] + b[0], a[1] + b[1]]
+}
+
+#[inline(always)]
+fn lvsub(a: [Lanes; 3], b: [Lanes; 3]) -> [Lanes; 3] {
+    [lsub(a[0], b[0]), lsub(a[1], b[1]), lsub(a[2], b[2])]
+}
+
+#[inline(always)]
+fn ldot(a: [Lanes; 3], b: [Lanes; 3]) -> Lanes {
+    ladd(ladd(lmul(a[0], b[0]), lmul(a[1], b[1])), lmul(a[2], b[2]))
+}
+
+#[inline(always)]
+fn lcross(a: [Lanes; 3], b: [Lanes; 3]) -> [Lanes; 3] {
+    [
+        lsub(lmul(a[1], b[2]), lmul(a[2], b[1])),
+        lsub(lmul(a[2], b[0]), lmul(a[0], b[2])),
+        lsub(lmul(a[0], b[1]), lmul(a[1], b[0])),
+    ]
+}
+
+/// [`extrinsic_geometry`] of two triangles at once (`p[lane][corner]`).
+#[inline(always)]
+fn extrinsic_geometry_pair(p: [[[f64; 3]; 3]; 2]) -> [Option<TriangleGeometry>; 2] {
+    let q: [[Lanes; 3]; 3] =
+        std::array::from_fn(|c| std::array::from_fn(|x| [p[0][c][x], p[1][c][x]]));
+    let e0 = lvsub(q[2], q[1]);
+    let e1 = lvsub(q[0], q[2]);
+    let e2 = lvsub(q[1], q[0]);
+    let sq = [ldot(e0, e0), ldot(e1, e1), ldot(e2, e2)];
+    let c = lcross(e1, e2);
+    let cc = ldot(c, c);
+    let twice_area = [cc[0].sqrt(), cc[1].sqrt()];
+    let inv = [1.0 / twice_area[0], 1.0 / twice_area[1]];
+    let neg_inv = [-inv[0], -inv[1]];
+    let d12 = lmul(ldot(e1, e2), neg_inv);
+    let d20 = lmul(ldot(e2, e0), neg_inv);
+    let d01 = lmul(ldot(e0, e1), neg_inv);
+    std::array::from_fn(|l| {
+        let area = 0.5 * twice_area[l];
+        let sq = [sq[0][l], sq[1][l], sq[2][l]];
+        if is_degenerate(area, sq[0].max(sq[1]).max(sq[2])) {
+            return None;
+        }
+        Some(TriangleGeometry {
+            cot: [d12[l], d20[l], d01[l]],
+            sq,
+            area,
+        })
+    })
+}
+
 /// Why an intrinsic triangle was rejected.
 enum IntrinsicFailure {
     NonFinite,
@@ -252,6 +322,11 @@ pub fn assemble_intrinsic(
 trait TriangleSource {
     /// The geometry of triangle `t`, or `None` if it is unusable.
     fn geometry(&self, t: usize, tri: [u32; 3]) -> Option<TriangleGeometry>;
+    /// The geometry of triangles `t` and `t + 1`.
+    #[inline(always)]
+    fn geometry_pair(&self, t: usize, tris: [[u32; 3]; 2]) -> [Option<TriangleGeometry>; 2] {
+        [self.geometry(t, tris[0]), self.geometry(t + 1, tris[1])]
+    }
     /// Why triangle `t` is unusable (only called after `geometry` returned `None`).
     fn error(&self, t: usize, tri: [u32; 3]) -> DecError;
 }
@@ -264,6 +339,11 @@ impl TriangleSource for Extrinsic<'_> {
     #[inline(always)]
     fn geometry(&self, _: usize, tri: [u32; 3]) -> Option<TriangleGeometry> {
         extrinsic_geometry(tri.map(|v| self.positions[v as usize]))
+    }
+
+    #[inline(always)]
+    fn geometry_pair(&self, _: usize, tris: [[u32; 3]; 2]) -> [Option<TriangleGeometry>; 2] {
+        extrinsic_geometry_pair(tris.map(|tri| tri.map(|v| self.positions[v as usize])))
     }
 
     #[cold]
@@ -355,6 +435,53 @@ fn triangle_error(n_vertices: usize, t: usize, tri: [u32; 3]) -> DecError {
     ComplexError::RepeatedVertex { cell: t, vertex }.into()
 }
 
+/// Where the triangle pass writes: the buckets of the lower triangle and the masses.
+struct Scatter<'a> {
+    bucket: &'a mut [usize],
+    rows: &'a mut [usize],
+    vals: &'a mut [f64],
+    mass_barycentric: &'a mut [f64],
+    mass_voronoi: &'a mut [f64],
+    mass_circumcentric: &'a mut [f64],
+}
+
+impl Scatter<'_> {
+    /// One triangle's share: the scatter of its three edges and its masses.
+    #[inline(always)]
+    fn add(&mut self, tri: [u32; 3], g: TriangleGeometry) {
+        let w = [0.5 * g.cot[0], 0.5 * g.cot[1], 0.5 * g.cot[2]];
+        // |e_i|² cot θ_i, the edge opposite corner i times the cotangent there.
+        let sc = [g.sq[0] * g.cot[0], g.sq[1] * g.cot[1], g.sq[2] * g.cot[2]];
+        let third = g.area * (1.0 / 3.0);
+        let quarter = 0.25 * g.area;
+        let obtuse = g.cot[0] < 0.0 || g.cot[1] < 0.0 || g.cot[2] < 0.0;
+        for i in 0..3 {
+            let j = (i + 1) % 3;
+            let k = (i + 2) % 3;
+            // Edge (tri[j], tri[k]) is opposite corner i.
+            let (vj, vk) = (tri[j], tri[k]);
+            let (lo, hi) = (vj.min(vk) as usize, vj.max(vk) as usize);
+            let slot = self.bucket[lo] - 1;
+            self.bucket[lo] = slot;
+            self.rows[slot] = hi;
+            self.vals[slot] = w[i];
+
+            let circ = 0.125 * (sc[j] + sc[k]);
+            let voronoi = if !obtuse {
+                circ
+            } else if g.cot[i] < 0.0 {
+                2.0 * quarter
+            } else {
+                quarter
+            };
+            let v = tri[i] as usize;
+            self.mass_barycentric[v] += third;
+            self.mass_voronoi[v] += voronoi;
+            self.mass_circumcentric[v] += circ;
+        }
+    }
+}
+
 /// The shared pipeline.
 #[inline(always)]
 fn assemble_with<S: TriangleSource>(
@@ -392,48 +519,42 @@ fn assemble_with<S: TriangleSource>(
     {
         // Slices of one known length let the compiler check a vertex index once for all
         // four per-vertex arrays.
-        let diagonal = &mut diagonal[..n];
         let mass_barycentric = &mut mass_barycentric[..n];
         let mass_voronoi = &mut mass_voronoi[..n];
         let mass_circumcentric = &mut mass_circumcentric[..n];
         let rows = &mut rows[..n_slots];
         let vals = &mut vals[..n_slots];
         let bucket = &mut bucket[..n];
-        for (t, &tri) in triangles.iter().enumerate() {
+        let mut out = Scatter {
+            bucket,
+            rows,
+            vals,
+            mass_barycentric,
+            mass_voronoi,
+            mass_circumcentric,
+        };
+        let pairs = triangles.chunks_exact(2);
+        let last = pairs.remainder().first().copied();
+        for (q, pair) in pairs.enumerate() {
+            let tris = [pair[0], pair[1]];
+            let t = 2 * q;
+            match source.geometry_pair(t, tris) {
+                [Some(g0), Some(g1)] => {
+                    out.add(tris[0], g0);
+                    out.add(tris[1], g1);
+                }
+                [g0, _] => {
+                    let bad = if g0.is_none() { 0 } else { 1 };
+                    return Err(source.error(t + bad, tris[bad]));
+                }
+            }
+        }
+        if let Some(tri) = last {
+            let t = triangles.len() - 1;
             let Some(g) = source.geometry(t, tri) else {
                 return Err(source.error(t, tri));
             };
-            let w = [0.5 * g.cot[0], 0.5 * g.cot[1], 0.5 * g.cot[2]];
-            // |e_i|² cot θ_i, the edge opposite corner i times the cotangent there.
-            let sc = [g.sq[0] * g.cot[0], g.sq[1] * g.cot[1], g.sq[2] * g.cot[2]];
-            let third = g.area * (1.0 / 3.0);
-            let quarter = 0.25 * g.area;
-            let obtuse = g.cot[0] < 0.0 || g.cot[1] < 0.0 || g.cot[2] < 0.0;
-            for i in 0..3 {
-                let j = (i + 1) % 3;
-                let k = (i + 2) % 3;
-                // Edge (tri[j], tri[k]) is opposite corner i.
-                let (vj, vk) = (tri[j], tri[k]);
-                let (lo, hi) = (vj.min(vk) as usize, vj.max(vk) as usize);
-                let slot = bucket[lo] - 1;
-                bucket[lo] = slot;
-                rows[slot] = hi;
-                vals[slot] = w[i];
-
-                let circ = 0.125 * (sc[j] + sc[k]);
-                let voronoi = if !obtuse {
-                    circ
-                } else if g.cot[i] < 0.0 {
-                    2.0 * quarter
-                } else {
-                    quarter
-                };
-                let v = tri[i] as usize;
-                diagonal[v] += w[j] + w[k];
-                mass_barycentric[v] += third;
-                mass_voronoi[v] += voronoi;
-                mass_circumcentric[v] += circ;
-            }
+            out.add(tri, g);
         }
     }
 
@@ -447,6 +568,7 @@ fn assemble_with<S: TriangleSource>(
         let (start, end) = (bucket[c], bucket[c + 1]);
         bucket[c] = write;
         sort_bucket(&mut rows[start..end], &mut vals[start..end], &mut long_bucket);
+        let mut own = 0.0;
         let mut k = start;
         while k < end {
             let row = rows[k];
@@ -460,7 +582,10 @@ fn assemble_with<S: TriangleSource>(
             vals[write] = acc;
             write += 1;
             col_ptr[row] += 1;
+            own += acc;
+            diagonal[row] += acc;
         }
+        diagonal[c] += own;
     }
     bucket[n] = write;
     let n_lower = write;

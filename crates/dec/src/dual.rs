@@ -353,12 +353,82 @@ fn polygon_error(name: &str) -> DecError {
     }
 }
 
+/// The circumcentric volumes of a triangle surface by the cotangent formulas, in one pass
+/// without allocation per triangle: |⋆e| = Σₜ (|e|/2) cot θₜ(e), |⋆v| = Σₜ (|e_vj|² cot θ_k +
+/// |e_vk|² cot θ_j)/8, with cot θᵢ = (lⱼ² + lₖ² − lᵢ²)/(4|t|) and Heron's area in its stable
+/// form. The fast kernel behind [`Circumcentric`] on triangle meshes; the flag sum
+/// ([`circumcentric_reference`]) is its oracle.
+fn triangle_circumcentric(g: &dyn Geometry) -> Result<Volumes, DecError> {
+    let (nv, ne, nf) = (g.num_cells(0), g.num_cells(1), g.num_cells(2));
+    let d1 = g.boundary(1)?;
+    let d2 = g.boundary(2)?;
+    let len: Vec<f64> = (0..ne).map(|e| g.edge_length(e)).collect();
+    let mut area = vec![0.0; nf];
+    let mut dual0 = vec![0.0; nv];
+    let mut dual1 = vec![0.0; ne];
+    let ends = |e: usize| {
+        let mut it = d1.column(e);
+        let a = it.next().map_or(usize::MAX, |x| x.0);
+        let b = it.next().map_or(usize::MAX, |x| x.0);
+        (a, b)
+    };
+    for t in 0..nf {
+        let col = d2.column(t);
+        if col.len() != 3 {
+            return Err(DecError::Unsupported {
+                operator: "Hodge star".into(),
+                dual: "circumcentric".into(),
+                reason: format!("2-cell {t} is not a triangle"),
+            });
+        }
+        let mut es = [0usize; 3];
+        for (i, (e, _)) in col.enumerate() {
+            es[i] = e;
+        }
+        let l = [len[es[0]], len[es[1]], len[es[2]]];
+        // Heron, stable: sort a ≥ b ≥ c
+        let mut s = l;
+        s.sort_by(|x, y| y.total_cmp(x));
+        let (a, b, c) = (s[0], s[1], s[2]);
+        let q = (a + (b + c)) * (c - (a - b)) * (c + (a - b)) * (a + (b - c));
+        if !(q > 0.0) || !l.iter().all(|x| x.is_finite() && *x > 0.0) {
+            return Err(DecError::InvalidMetric { simplex: t, dim: 2 });
+        }
+        let at = 0.25 * q.sqrt();
+        area[t] = at;
+        let l2 = [l[0] * l[0], l[1] * l[1], l[2] * l[2]];
+        for i in 0..3 {
+            let (j, k) = ((i + 1) % 3, (i + 2) % 3);
+            let cot = (l2[j] + l2[k] - l2[i]) / (4.0 * at);
+            dual1[es[i]] += 0.5 * l[i] * cot;
+            // edge i's endpoints each get |e_i|² cot θᵢ / 8
+            let (p, r) = ends(es[i]);
+            dual0[p] += l2[i] * cot / 8.0;
+            dual0[r] += l2[i] * cot / 8.0;
+        }
+    }
+    Ok(Volumes {
+        primal: vec![vec![1.0; nv], len, area],
+        dual: vec![Some(dual0), Some(dual1), Some(vec![1.0; nf])],
+    })
+}
+
+/// The circumcentric volumes by the flag sum of [`Circumcentric`]'s definition, on any
+/// simplicial complex: the slow, obviously correct oracle for the triangle fast path.
+///
+/// # Errors
+/// As [`DualStructure::volumes`].
+pub fn circumcentric_reference(g: &dyn Geometry) -> Result<Volumes, DecError> {
+    simplicial_volumes(g, Center::Circum)
+}
+
 impl DualStructure for Circumcentric {
     fn name(&self) -> &str {
         "circumcentric"
     }
     fn volumes(&self, g: &dyn Geometry) -> Result<Volumes, DecError> {
         match g.cell_shape() {
+            CellShape::Simplex if g.dim() == 2 => triangle_circumcentric(g),
             CellShape::Simplex => simplicial_volumes(g, Center::Circum),
             CellShape::Cube => cubical_volumes(g),
             CellShape::Polygon => Err(polygon_error(self.name())),

@@ -19,7 +19,21 @@ pub trait Geometry: CellComplex {
 
 impl<C: CellComplex> Geometry for Embedded<C> {
     fn edge_length(&self, e: usize) -> f64 {
-        Embedding::edge_length(self, e)
+        // endpoints from ∂₁ (no allocation)
+        match self.boundary(1) {
+            Ok(b) => {
+                let mut it = b.column(e);
+                match (it.next(), it.next()) {
+                    (Some((a, _)), Some((c, _))) => {
+                        let (p, q) = (self.vertex_position(a), self.vertex_position(c));
+                        ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2))
+                            .sqrt()
+                    }
+                    _ => f64::NAN,
+                }
+            }
+            Err(_) => f64::NAN,
+        }
     }
 }
 
