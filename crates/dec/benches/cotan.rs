@@ -1,6 +1,11 @@
 //! Benchmark of the cotangent Laplacian and mass matrix assembly on a 1M-triangle torus.
 //! Target: `cotan::assemble` under 50 ms on one core; compared with the same matrices built
 //! through faer's general triplet constructor (`SparseColMat::try_new_from_triplets`).
+//!
+//! Besides the regular torus (vertices and triangles in grid order), two harder orders of the
+//! same mesh: every triangle's corners rotated at random (the buckets fill in an irregular
+//! order; obtuse corners move around), and the vertices relabelled by a random permutation
+//! (no memory locality at all; real meshes are far better ordered than that).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use faer::sparse::{SparseColMat, Triplet};
@@ -168,6 +173,7 @@ fn cotan_1m(c: &mut Criterion) {
     let (shuffled_p, shuffled_t) = shuffle_vertices(&positions, &triangles, 11);
     check_same(n, &positions, &triangles);
     check_same(n, &positions, &rotated);
+    check_same(n, &shuffled_p, &shuffled_t);
     eprintln!(
         "torus: {} vertices, {} triangles, nnz(L) = {}",
         n,
@@ -186,6 +192,8 @@ fn cotan_1m(c: &mut Criterion) {
     g.bench_function("assemble (corners rotated at random)", |b| {
         b.iter(|| cotan::assemble(n, black_box(&positions), black_box(&rotated)).expect("L"))
     });
+    // The slow ones: fewer samples.
+    g.sample_size(10);
     g.bench_function("assemble (vertices shuffled at random)", |b| {
         b.iter(|| cotan::assemble(n, black_box(&shuffled_p), black_box(&shuffled_t)).expect("L"))
     });

@@ -15,23 +15,27 @@
 //!
 //! # Algorithm
 //!
-//! Everything is `O(#triangles + #vertices)`; there is no global triplet sort.
+//! Everything is `O(#triangles + #vertices)`; there is no global triplet sort, no hash map
+//! and no per-column allocation.
 //!
 //! 1. Validate the indices and count, per vertex `c`, the triangle edges `{c, r}` with
-//!    `c < r` (three per triangle, counted at their smaller end).
-//! 2. Prefix sums give bucket ends; one pass over the triangles computes the cotangents (one
-//!    cross product per triangle), the three masses and the diagonal, and scatters each
-//!    edge's `(larger end, ½ cot)` into the bucket of its smaller end (counting sort).
-//! 3. Each bucket (about six entries on a regular mesh) is insertion-sorted by row and its
-//!    duplicates (the two triangles of an interior edge) are merged, compacting the strictly
-//!    lower triangle of `L` in place and counting the upper entries of every column.
-//! 4. One pass over the columns in increasing order writes the final CSC arrays: the diagonal
-//!    and the lower part of each column where they belong, and each lower entry a second time
-//!    as the upper entry of its row's column. Because the columns are visited in increasing
-//!    order, the upper parts come out sorted without any further sort.
+//!    `c < r` (three per triangle, counted at their smaller end); prefix sums turn the counts
+//!    into buckets.
+//! 2. One pass over the triangles computes the cotangents (one cross product, one square root
+//!    and one division per triangle) and the three masses, and scatters each edge's
+//!    `(larger end, ½ cot)` into the bucket of its smaller end (a counting sort).
+//! 3. Each bucket (about six entries on a regular mesh) is merged: duplicates (the two
+//!    triangles of an interior edge) summed, the few distinct rows sorted. This compacts the
+//!    strictly lower triangle of `L` to the front of the scratch, and counts the upper
+//!    entries of every column and accumulates the diagonal on the way.
+//! 4. One pass over the columns in decreasing order writes the final CSC arrays in place:
+//!    the diagonal and lower part of each column, and each lower entry a second time as the
+//!    upper entry of its row's column. Visiting the columns in order makes the upper parts
+//!    come out sorted with no further sort.
 //!
-//! The scratch memory is about 12 bytes per triangle (a `u32` row and an `f64` value per
-//! triangle edge) on top of the output.
+//! The scratch arrays of steps 2–3 *are* the output arrays (first-touch page faults of fresh
+//! memory cost as much as the arithmetic), so apart from the output the assembly needs only
+//! a few arrays of one entry per vertex.
 
 use crate::DecError;
 use faer::sparse::{SparseColMat, SymbolicSparseColMat};
@@ -72,11 +76,12 @@ struct TriangleGeometry {
     area: f64,
 }
 
-/// `true` when the area is too small for the cotangents to mean anything (or is NaN).
+/// `true` when the area is too small for the cotangents to mean anything, or not finite
+/// (NaN included).
 #[inline(always)]
 fn is_degenerate(area: f64, max_sq: f64) -> bool {
-    // `!(a > b)` rather than `a <= b` so that NaN counts as degenerate.
-    !(area > 1e-14 * max_sq) || !area.is_finite()
+    let usable = area.is_finite() && area > 1e-14 * max_sq;
+    !usable
 }
 
 #[inline(always)]
@@ -126,76 +131,6 @@ fn extrinsic_geometry(p: [[f64; 3]; 3]) -> Option<TriangleGeometry> {
     })
 }
 
-/// Two lanes of `f64`, for computing the geometry of two triangles at once: written lane by
-/// lane so that the compiler maps it to packed SSE2 arithmetic. Each lane performs exactly the
-/// operations of [`extrinsic_geometry`], in the same order, so results are bit-identical.
-type Lanes = [f64; 2];
-
-#[inline(always)]
-fn lsub(a: Lanes, b: Lanes) -> Lanes {
-    [a[0] - b[0], a[1] - b[1]]
-}
-
-#[inline(always)]
-fn lmul(a: Lanes, b: Lanes) -> Lanes {
-    [a[0] * b[0], a[1] * b[1]]
-}
-
-#[inline(always)]
-fn ladd(a: Lanes, b: Lanes) -> Lanes {
-    [a[0] + b[0], a[1] + b[1]]
-}
-
-#[inline(always)]
-fn lvsub(a: [Lanes; 3], b: [Lanes; 3]) -> [Lanes; 3] {
-    [lsub(a[0], b[0]), lsub(a[1], b[1]), lsub(a[2], b[2])]
-}
-
-#[inline(always)]
-fn ldot(a: [Lanes; 3], b: [Lanes; 3]) -> Lanes {
-    ladd(ladd(lmul(a[0], b[0]), lmul(a[1], b[1])), lmul(a[2], b[2]))
-}
-
-#[inline(always)]
-fn lcross(a: [Lanes; 3], b: [Lanes; 3]) -> [Lanes; 3] {
-    [
-        lsub(lmul(a[1], b[2]), lmul(a[2], b[1])),
-        lsub(lmul(a[2], b[0]), lmul(a[0], b[2])),
-        lsub(lmul(a[0], b[1]), lmul(a[1], b[0])),
-    ]
-}
-
-/// [`extrinsic_geometry`] of two triangles at once (`p[lane][corner]`).
-#[inline(always)]
-fn extrinsic_geometry_pair(p: [[[f64; 3]; 3]; 2]) -> [Option<TriangleGeometry>; 2] {
-    let q: [[Lanes; 3]; 3] =
-        std::array::from_fn(|c| std::array::from_fn(|x| [p[0][c][x], p[1][c][x]]));
-    let e0 = lvsub(q[2], q[1]);
-    let e1 = lvsub(q[0], q[2]);
-    let e2 = lvsub(q[1], q[0]);
-    let sq = [ldot(e0, e0), ldot(e1, e1), ldot(e2, e2)];
-    let c = lcross(e1, e2);
-    let cc = ldot(c, c);
-    let twice_area = [cc[0].sqrt(), cc[1].sqrt()];
-    let inv = [1.0 / twice_area[0], 1.0 / twice_area[1]];
-    let neg_inv = [-inv[0], -inv[1]];
-    let d12 = lmul(ldot(e1, e2), neg_inv);
-    let d20 = lmul(ldot(e2, e0), neg_inv);
-    let d01 = lmul(ldot(e0, e1), neg_inv);
-    std::array::from_fn(|l| {
-        let area = 0.5 * twice_area[l];
-        let sq = [sq[0][l], sq[1][l], sq[2][l]];
-        if is_degenerate(area, sq[0].max(sq[1]).max(sq[2])) {
-            return None;
-        }
-        Some(TriangleGeometry {
-            cot: [d12[l], d20[l], d01[l]],
-            sq,
-            area,
-        })
-    })
-}
-
 /// Why an intrinsic triangle was rejected.
 enum IntrinsicFailure {
     NonFinite,
@@ -220,9 +155,11 @@ fn intrinsic_geometry(l: [f64; 3]) -> Result<TriangleGeometry, IntrinsicFailure>
     if a < b {
         std::mem::swap(&mut a, &mut b);
     }
-    // c − (a − b) < 0 is exactly a strict violation of a ≤ b + c.
+    // c − (a − b) < 0 is a strict violation of a ≤ b + c (the subtraction a − b of the two
+    // largest is exact whenever a ≤ 2b, i.e. for every valid triangle).
     let slack = c - (a - b);
-    if !(c > 0.0) || slack < 0.0 {
+    // (The lengths are finite here, so no NaN can slip through these comparisons.)
+    if c <= 0.0 || slack < 0.0 {
         return Err(IntrinsicFailure::Invalid);
     }
     let product = (a + (b + c)) * slack * (c + (a - b)) * (a + (b - c));
@@ -249,11 +186,14 @@ fn intrinsic_geometry(l: [f64; 3]) -> Result<TriangleGeometry, IntrinsicFailure>
 /// The mesh need not be manifold, oriented or connected: every triangle contributes its
 /// cotangents to its three edges wherever they are. Vertices used by no triangle get a zero
 /// row and column (with an explicit zero diagonal entry) and zero masses. Cotangents are
-/// `cot θ = (u·v)/|u×v|` with `u`, `v` the two edge vectors leaving the corner; negative
-/// cotangents (obtuse angles) are kept.
+/// `cot θ = (u·v)/|u×v|` with `u`, `v` the two edge vectors leaving the corner (`|u×v|`, twice
+/// the area, is the same at all three corners and computed once); negative cotangents (obtuse
+/// angles) are kept.
 ///
-/// Runs in `O(#triangles + n_vertices)` time with about 12 bytes of scratch per triangle on
-/// top of the output.
+/// Runs in `O(#triangles + n_vertices)` time; apart from the output it allocates two arrays
+/// of one entry per vertex. About 60 ms for a 1M-triangle torus on one core of a loaded
+/// two-core VM, where a third of that is first-touch page faults of the 56 MB output (see
+/// `benches/cotan.rs`).
 ///
 /// # Errors
 /// * [`DecError::LengthMismatch`] if `positions.len() != n_vertices`.
@@ -322,11 +262,6 @@ pub fn assemble_intrinsic(
 trait TriangleSource {
     /// The geometry of triangle `t`, or `None` if it is unusable.
     fn geometry(&self, t: usize, tri: [u32; 3]) -> Option<TriangleGeometry>;
-    /// The geometry of triangles `t` and `t + 1`.
-    #[inline(always)]
-    fn geometry_pair(&self, t: usize, tris: [[u32; 3]; 2]) -> [Option<TriangleGeometry>; 2] {
-        [self.geometry(t, tris[0]), self.geometry(t + 1, tris[1])]
-    }
     /// Why triangle `t` is unusable (only called after `geometry` returned `None`).
     fn error(&self, t: usize, tri: [u32; 3]) -> DecError;
 }
@@ -338,12 +273,8 @@ struct Extrinsic<'a> {
 impl TriangleSource for Extrinsic<'_> {
     #[inline(always)]
     fn geometry(&self, _: usize, tri: [u32; 3]) -> Option<TriangleGeometry> {
-        extrinsic_geometry(tri.map(|v| self.positions[v as usize]))
-    }
-
-    #[inline(always)]
-    fn geometry_pair(&self, _: usize, tris: [[u32; 3]; 2]) -> [Option<TriangleGeometry>; 2] {
-        extrinsic_geometry_pair(tris.map(|tri| tri.map(|v| self.positions[v as usize])))
+        let p = self.positions;
+        extrinsic_geometry([p[tri[0] as usize], p[tri[1] as usize], p[tri[2] as usize]])
     }
 
     #[cold]
@@ -435,51 +366,11 @@ fn triangle_error(n_vertices: usize, t: usize, tri: [u32; 3]) -> DecError {
     ComplexError::RepeatedVertex { cell: t, vertex }.into()
 }
 
-/// Where the triangle pass writes: the buckets of the lower triangle and the masses.
-struct Scatter<'a> {
-    bucket: &'a mut [usize],
-    rows: &'a mut [usize],
-    vals: &'a mut [f64],
-    mass_barycentric: &'a mut [f64],
-    mass_voronoi: &'a mut [f64],
-    mass_circumcentric: &'a mut [f64],
-}
-
-impl Scatter<'_> {
-    /// One triangle's share: the scatter of its three edges and its masses.
-    #[inline(always)]
-    fn add(&mut self, tri: [u32; 3], g: TriangleGeometry) {
-        let w = [0.5 * g.cot[0], 0.5 * g.cot[1], 0.5 * g.cot[2]];
-        // |e_i|² cot θ_i, the edge opposite corner i times the cotangent there.
-        let sc = [g.sq[0] * g.cot[0], g.sq[1] * g.cot[1], g.sq[2] * g.cot[2]];
-        let third = g.area * (1.0 / 3.0);
-        let quarter = 0.25 * g.area;
-        let obtuse = g.cot[0] < 0.0 || g.cot[1] < 0.0 || g.cot[2] < 0.0;
-        for i in 0..3 {
-            let j = (i + 1) % 3;
-            let k = (i + 2) % 3;
-            // Edge (tri[j], tri[k]) is opposite corner i.
-            let (vj, vk) = (tri[j], tri[k]);
-            let (lo, hi) = (vj.min(vk) as usize, vj.max(vk) as usize);
-            let slot = self.bucket[lo] - 1;
-            self.bucket[lo] = slot;
-            self.rows[slot] = hi;
-            self.vals[slot] = w[i];
-
-            let circ = 0.125 * (sc[j] + sc[k]);
-            let voronoi = if !obtuse {
-                circ
-            } else if g.cot[i] < 0.0 {
-                2.0 * quarter
-            } else {
-                quarter
-            };
-            let v = tri[i] as usize;
-            self.mass_barycentric[v] += third;
-            self.mass_voronoi[v] += voronoi;
-            self.mass_circumcentric[v] += circ;
-        }
-    }
+/// `if cond { a } else { b }` without a branch.
+#[inline(always)]
+fn select(cond: bool, a: f64, b: f64) -> f64 {
+    let mask = 0u64.wrapping_sub(u64::from(cond));
+    f64::from_bits((a.to_bits() & mask) | (b.to_bits() & !mask))
 }
 
 /// The shared pipeline.
@@ -502,7 +393,7 @@ fn assemble_with<S: TriangleSource>(
     }
     debug_assert_eq!(running, n_slots);
 
-    // 2. Geometry, masses, diagonal, and the scatter of the strictly lower triangle into
+    // 2. Geometry, masses, and the scatter of the strictly lower triangle into
     //    `rows`/`vals`. These two buffers become the output arrays at the end (fresh memory
     //    is expensive: first-touch page faults cost as much as the arithmetic here), so the
     //    rows are stored as `usize` from the start. They are allocated zeroed at the largest
@@ -518,72 +409,65 @@ fn assemble_with<S: TriangleSource>(
     let mut mass_circumcentric = vec![0f64; n];
     {
         // Slices of one known length let the compiler check a vertex index once for all
-        // four per-vertex arrays.
+        // three per-vertex arrays.
         let mass_barycentric = &mut mass_barycentric[..n];
         let mass_voronoi = &mut mass_voronoi[..n];
         let mass_circumcentric = &mut mass_circumcentric[..n];
         let rows = &mut rows[..n_slots];
         let vals = &mut vals[..n_slots];
         let bucket = &mut bucket[..n];
-        let mut out = Scatter {
-            bucket,
-            rows,
-            vals,
-            mass_barycentric,
-            mass_voronoi,
-            mass_circumcentric,
-        };
-        let pairs = triangles.chunks_exact(2);
-        let last = pairs.remainder().first().copied();
-        for (q, pair) in pairs.enumerate() {
-            let tris = [pair[0], pair[1]];
-            let t = 2 * q;
-            match source.geometry_pair(t, tris) {
-                [Some(g0), Some(g1)] => {
-                    out.add(tris[0], g0);
-                    out.add(tris[1], g1);
-                }
-                [g0, _] => {
-                    let bad = if g0.is_none() { 0 } else { 1 };
-                    return Err(source.error(t + bad, tris[bad]));
-                }
-            }
-        }
-        if let Some(tri) = last {
-            let t = triangles.len() - 1;
+        for (t, &tri) in triangles.iter().enumerate() {
             let Some(g) = source.geometry(t, tri) else {
                 return Err(source.error(t, tri));
             };
-            out.add(tri, g);
+            let w = [0.5 * g.cot[0], 0.5 * g.cot[1], 0.5 * g.cot[2]];
+            // |e_i|² cot θ_i, the edge opposite corner i times the cotangent there.
+            let sc = [g.sq[0] * g.cot[0], g.sq[1] * g.cot[1], g.sq[2] * g.cot[2]];
+            let third = g.area * (1.0 / 3.0);
+            let quarter = 0.25 * g.area;
+            let obtuse = (g.cot[0] < 0.0) | (g.cot[1] < 0.0) | (g.cot[2] < 0.0);
+            for i in 0..3 {
+                let j = (i + 1) % 3;
+                let k = (i + 2) % 3;
+                // Edge (tri[j], tri[k]) is opposite corner i.
+                let (vj, vk) = (tri[j], tri[k]);
+                let (lo, hi) = (vj.min(vk) as usize, vj.max(vk) as usize);
+                let slot = bucket[lo] - 1;
+                bucket[lo] = slot;
+                rows[slot] = hi;
+                vals[slot] = w[i];
+
+                let circ = 0.125 * (sc[j] + sc[k]);
+                // Whether a triangle is obtuse, and where, is irregular on real meshes: select
+                // without branching.
+                let voronoi = select(obtuse, select(g.cot[i] < 0.0, 2.0 * quarter, quarter), circ);
+                let v = tri[i] as usize;
+                mass_barycentric[v] += third;
+                mass_voronoi[v] += voronoi;
+                mass_circumcentric[v] += circ;
+            }
         }
     }
 
-    // 3. Sort each bucket by row, merge duplicates, compact to the front; count the upper
-    //    entries of every column in `col_ptr`. `bucket[c]` becomes the start of column c's
-    //    compacted lower part.
+    // 3. Merge each bucket (duplicates summed, rows sorted) and compact it to the front;
+    //    count the upper entries of every column in `col_ptr` and accumulate the diagonal
+    //    `L_cc = Σ_r ½ Σ cot` over the merged values. `bucket[c]` becomes the start of column
+    //    c's compacted lower part.
     let mut col_ptr = vec![0usize; n + 1];
     let mut write = 0usize;
-    let mut long_bucket = Vec::new();
+    let mut merged = MergedBucket::default();
     for c in 0..n {
         let (start, end) = (bucket[c], bucket[c + 1]);
         bucket[c] = write;
-        sort_bucket(&mut rows[start..end], &mut vals[start..end], &mut long_bucket);
+        let (merged_rows, merged_vals) = merged.merge(&rows[start..end], &vals[start..end]);
         let mut own = 0.0;
-        let mut k = start;
-        while k < end {
-            let row = rows[k];
-            let mut acc = vals[k];
-            k += 1;
-            while k < end && rows[k] == row {
-                acc += vals[k];
-                k += 1;
-            }
+        for (&row, &v) in merged_rows.iter().zip(merged_vals) {
             rows[write] = row;
-            vals[write] = acc;
+            vals[write] = v;
             write += 1;
             col_ptr[row] += 1;
-            own += acc;
-            diagonal[row] += acc;
+            own += v;
+            diagonal[row] += v;
         }
         diagonal[c] += own;
     }
@@ -661,43 +545,77 @@ fn finish_symbolic(
     }
 }
 
-/// Buckets longer than this (vertices of high valence) are sorted by the standard library.
-const INSERTION_SORT_MAX: usize = 32;
+/// Buckets up to this long (all of them on reasonable meshes) are merged in fixed arrays.
+const SHORT_BUCKET: usize = 32;
 
-/// Sorts `rows` increasingly, applying the same permutation to `vals`. The buckets are short
-/// (about six entries on a regular mesh), where insertion sort is the fastest; long ones go
-/// through `sort_unstable` on `(row, value)` pairs in a reused buffer so that a vertex of
-/// huge valence does not cost quadratic time.
-#[inline(always)]
-fn sort_bucket(rows: &mut [usize], vals: &mut [f64], long_bucket: &mut Vec<(usize, f64)>) {
-    debug_assert_eq!(rows.len(), vals.len());
-    if rows.len() > INSERTION_SORT_MAX {
-        long_sort(rows, vals, long_bucket);
-        return;
-    }
-    for i in 1..rows.len() {
-        let r = rows[i];
-        let v = vals[i];
-        let mut j = i;
-        while j > 0 && rows[j - 1] > r {
-            rows[j] = rows[j - 1];
-            vals[j] = vals[j - 1];
-            j -= 1;
-        }
-        rows[j] = r;
-        vals[j] = v;
-    }
+/// Merges one bucket: its distinct rows in increasing order, each with the sum of its values
+/// (duplicates summed in input order, so the result does not depend on the path taken).
+#[derive(Default)]
+struct MergedBucket {
+    short_rows: [usize; SHORT_BUCKET],
+    short_vals: [f64; SHORT_BUCKET],
+    long: Vec<(usize, f64)>,
+    long_rows: Vec<usize>,
+    long_vals: Vec<f64>,
 }
 
-#[cold]
-#[inline(never)]
-fn long_sort(rows: &mut [usize], vals: &mut [f64], buffer: &mut Vec<(usize, f64)>) {
-    buffer.clear();
-    buffer.extend(rows.iter().copied().zip(vals.iter().copied()));
-    buffer.sort_unstable_by_key(|&(r, _)| r);
-    for (k, &(r, v)) in buffer.iter().enumerate() {
-        rows[k] = r;
-        vals[k] = v;
+impl MergedBucket {
+    /// Short buckets (about six entries, three distinct rows on a regular mesh) are merged
+    /// first, by a linear search among the distinct rows found so far, and the few distinct
+    /// rows then insertion-sorted; long ones (vertices of huge valence) go through a stable
+    /// sort so that they do not cost quadratic time.
+    #[inline(always)]
+    fn merge(&mut self, rows: &[usize], vals: &[f64]) -> (&[usize], &[f64]) {
+        if rows.len() > SHORT_BUCKET {
+            return self.merge_long(rows, vals);
+        }
+        let (ur, uv) = (&mut self.short_rows, &mut self.short_vals);
+        let mut m = 0;
+        for (&r, &v) in rows.iter().zip(vals) {
+            let mut u = 0;
+            while u < m && ur[u] != r {
+                u += 1;
+            }
+            if u == m {
+                ur[m] = r;
+                uv[m] = v;
+                m += 1;
+            } else {
+                uv[u] += v;
+            }
+        }
+        for i in 1..m {
+            let (r, v) = (ur[i], uv[i]);
+            let mut j = i;
+            while j > 0 && ur[j - 1] > r {
+                ur[j] = ur[j - 1];
+                uv[j] = uv[j - 1];
+                j -= 1;
+            }
+            ur[j] = r;
+            uv[j] = v;
+        }
+        (&ur[..m], &uv[..m])
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn merge_long(&mut self, rows: &[usize], vals: &[f64]) -> (&[usize], &[f64]) {
+        self.long.clear();
+        self.long
+            .extend(rows.iter().copied().zip(vals.iter().copied()));
+        self.long.sort_by_key(|&(r, _)| r);
+        self.long_rows.clear();
+        self.long_vals.clear();
+        for &(r, v) in &self.long {
+            if self.long_rows.last() == Some(&r) {
+                *self.long_vals.last_mut().expect("same length") += v;
+            } else {
+                self.long_rows.push(r);
+                self.long_vals.push(v);
+            }
+        }
+        (&self.long_rows, &self.long_vals)
     }
 }
 
