@@ -14,6 +14,7 @@ mod info;
 mod input;
 mod operator;
 mod render;
+mod spectrum;
 
 /// Discrete exterior calculus on cell complexes.
 #[derive(Parser)]
@@ -41,6 +42,14 @@ enum Command {
         Example: stokes operator --list"
     )]
     Operator(operator::OperatorArgs),
+    /// The smallest eigenvalues of the Laplacian on functions (L φ = λ M φ) or on 1-forms
+    /// (Δ₁ = dδ + δd), kernel included; optionally the eigenfunctions drawn.
+    #[command(
+        after_help = "Example: stokes spectrum --mesh bunny.obj --k 20 --json\n\
+        Example: stokes spectrum --builtin sphere --k 9 --png sphere-modes.png\n\
+        Example: stokes spectrum --builtin sphere --degree 1 --k 10"
+    )]
+    Spectrum(spectrum::SpectrumArgs),
 }
 
 fn main() -> ExitCode {
@@ -49,6 +58,7 @@ fn main() -> ExitCode {
         Command::Info(a) => info::run(&a),
         Command::Convert(a) => convert::run(&a),
         Command::Operator(a) => operator::run(&a),
+        Command::Spectrum(a) => spectrum::run(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

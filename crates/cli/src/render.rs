@@ -229,3 +229,31 @@ fn raster_triangle(
         }
     }
 }
+
+/// A perceptually ordered colour map for scalar fields, close to matplotlib's viridis: dark
+/// blue (0) through teal and green to yellow (1); values outside [0, 1] are clamped and NaN
+/// is drawn grey. Piecewise linear between eight anchor colours.
+pub fn viridis(t: f64) -> [f64; 3] {
+    const ANCHORS: [[f64; 3]; 8] = [
+        [0.267, 0.005, 0.329],
+        [0.275, 0.194, 0.497],
+        [0.213, 0.359, 0.552],
+        [0.153, 0.498, 0.558],
+        [0.122, 0.633, 0.530],
+        [0.288, 0.758, 0.428],
+        [0.626, 0.854, 0.223],
+        [0.993, 0.906, 0.144],
+    ];
+    if t.is_nan() {
+        return [0.5, 0.5, 0.5];
+    }
+    let s = t.clamp(0.0, 1.0) * (ANCHORS.len() - 1) as f64;
+    let i = (s.floor() as usize).min(ANCHORS.len() - 2);
+    let f = s - i as f64;
+    let (a, b) = (ANCHORS[i], ANCHORS[i + 1]);
+    [
+        a[0] + f * (b[0] - a[0]),
+        a[1] + f * (b[1] - a[1]),
+        a[2] + f * (b[2] - a[2]),
+    ]
+}

@@ -302,3 +302,169 @@ fn operators_as_matrix_market() {
     let out = stokes(&["operator", "--list"]);
     assert!(String::from_utf8_lossy(&out.stdout).contains("hodge-laplacian"));
 }
+
+#[test]
+fn spectrum_of_the_sphere_as_json() {
+    let v = json(&["spectrum", "--builtin", "sphere", "--k", "9", "--json"]);
+    assert_eq!(v["dual"], "mixed");
+    assert_eq!(v["degree"], 0);
+    assert_eq!(v["unknowns"], 642);
+    assert_eq!(v["kernel_dimension"], 1);
+    let ev: Vec<f64> = v["eigenvalues"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    assert_eq!(ev.len(), 9);
+    assert!(ev.windows(2).all(|w| w[0] <= w[1]), "ascending: {ev:?}");
+    // 0, then l(l + 1) = 2 three times and 6 five times
+    assert!(ev[0].abs() < 1e-9);
+    assert!(ev[1..4].iter().all(|l| (l - 2.0).abs() < 1e-2), "{ev:?}");
+    assert!(ev[4..9].iter().all(|l| (l - 6.0).abs() < 5e-2), "{ev:?}");
+    assert!(v["max_residual"].as_f64().unwrap() <= 1e-8);
+    // the text report lists the same values
+    let out = stokes(&["spectrum", "--builtin", "sphere", "--k", "3"]);
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("kernel dimension: 1") && text.contains("λ2"),
+        "{text}"
+    );
+}
+
+#[test]
+fn spectrum_of_a_pixel_grid_has_the_closed_form() {
+    // a 12 × 8 image: the Neumann 5-point Laplacian with the clipped dual areas,
+    // λ = (2 − 2cos(πp/12)) + (2 − 2cos(πq/8))
+    let path = tmp("grid.png");
+    let img = stokes_complex::Image::new(12, 8, 1, vec![0.5; 96]).unwrap();
+    stokes_complex::raster::write_image(&path, &img, 8).unwrap();
+    let v = json(&[
+        "spectrum",
+        "--image",
+        path.to_str().unwrap(),
+        "--k",
+        "12",
+        "--json",
+    ]);
+    let ev: Vec<f64> = v["eigenvalues"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    let mut exact = Vec::new();
+    for p in 0..=12 {
+        for q in 0..=8 {
+            let c =
+                |t: usize, n: usize| 2.0 - 2.0 * (std::f64::consts::PI * t as f64 / n as f64).cos();
+            exact.push(c(p, 12) + c(q, 8));
+        }
+    }
+    exact.sort_by(f64::total_cmp);
+    for (a, b) in ev.iter().zip(&exact) {
+        assert!((a - b).abs() < 1e-9, "{ev:?}\n{exact:?}");
+    }
+    assert_eq!(v["unknowns"], 13 * 9);
+}
+
+#[test]
+fn spectrum_of_one_forms_and_pictures() {
+    // Δ₁ on the sphere: no harmonic forms, the exact copies of l(l + 1) = 2 and the
+    // coexact ones (from Δ₂) slightly above
+    let v = json(&[
+        "spectrum",
+        "--builtin",
+        "sphere",
+        "--degree",
+        "1",
+        "--k",
+        "6",
+        "--json",
+    ]);
+    assert_eq!(v["kernel_dimension"], 0);
+    assert_eq!(v["dual"], "circumcentric");
+    let kinds: Vec<&str> = v["kinds"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|k| k.as_str().unwrap())
+        .collect();
+    assert_eq!(
+        kinds,
+        ["exact", "exact", "exact", "coexact", "coexact", "coexact"]
+    );
+    // the torus (barycentric stars: the UV torus is not well centred) has two harmonic forms
+    let v = json(&[
+        "spectrum",
+        "--builtin",
+        "torus",
+        "--degree",
+        "1",
+        "--dual",
+        "barycentric",
+        "--k",
+        "4",
+        "--json",
+    ]);
+    assert_eq!(v["kernel_dimension"], 2);
+    assert_eq!(v["kinds"][0], "harmonic");
+    assert_eq!(v["kinds"][1], "harmonic");
+    let err = fails(&[
+        "spectrum",
+        "--builtin",
+        "torus",
+        "--degree",
+        "1",
+        "--k",
+        "4",
+    ]);
+    assert!(err.contains("positive"), "{err}");
+    // eight eigenfunctions drawn in a 4 × 2 grid of 400 × 300 tiles
+    let png = tmp("modes.png");
+    let v = json(&[
+        "spectrum",
+        "--builtin",
+        "sphere",
+        "--k",
+        "9",
+        "--png",
+        png.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(v["png"], png.to_str().unwrap());
+    let img = stokes_complex::raster::read_image(&png).unwrap();
+    assert_eq!((img.width(), img.height()), (1600, 600));
+    // errors: one line, status 1
+    fails(&["spectrum", "--builtin", "sphere", "--k", "0"]);
+    fails(&["spectrum", "--builtin", "sphere", "--k", "100000"]);
+    fails(&[
+        "spectrum",
+        "--builtin",
+        "sphere",
+        "--degree",
+        "1",
+        "--dual",
+        "mixed",
+    ]);
+    fails(&[
+        "spectrum",
+        "--builtin",
+        "sphere",
+        "--degree",
+        "1",
+        "--png",
+        png.to_str().unwrap(),
+    ]);
+    fails(&[
+        "spectrum",
+        "--builtin",
+        "voxel-ball",
+        "--png",
+        png.to_str().unwrap(),
+    ]);
+    let out = stokes(&["spectrum", "--help"]);
+    assert!(out.status.success());
+    assert!(String::from_utf8_lossy(&out.stdout).contains("Example:"));
+}

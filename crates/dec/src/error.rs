@@ -106,4 +106,15 @@ pub enum DecError {
         /// The first bad index.
         index: usize,
     },
+    /// An iterative method stopped before reaching its tolerance (an eigensolver's restart
+    /// limit, or a returned eigenpair whose residual check failed).
+    #[error("{what} did not converge: relative residual {residual:e} > tolerance {tolerance:e}")]
+    NoConvergence {
+        /// What did not converge.
+        what: String,
+        /// The worst relative residual reached.
+        residual: f64,
+        /// The tolerance asked for.
+        tolerance: f64,
+    },
 }
