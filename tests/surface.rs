@@ -7,12 +7,7 @@ use stokes_complex::{
 };
 
 fn tris_of(m: &SurfaceMesh) -> Vec<[u32; 3]> {
-    (0..m.num_faces())
-        .map(|f| {
-            let v = m.face_vertices(f);
-            [v[0], v[1], v[2]]
-        })
-        .collect()
+    m.triangles().expect("triangle mesh")
 }
 
 #[test]

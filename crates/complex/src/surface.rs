@@ -514,6 +514,20 @@ impl SurfaceMesh {
         (self.face_start[f + 1] - self.face_start[f]) as usize
     }
 
+    /// The faces as triangles (the index list the fast kernels take), or `None` if some face
+    /// is not a triangle.
+    pub fn triangles(&self) -> Option<Vec<[u32; 3]>> {
+        if !self.is_triangle_mesh() {
+            return None;
+        }
+        Some(
+            self.he_vertex
+                .chunks_exact(3)
+                .map(|t| [t[0], t[1], t[2]])
+                .collect(),
+        )
+    }
+
     /// The vertex loop of face `f` in its orientation.
     pub fn face_vertices(&self, f: usize) -> &[u32] {
         &self.he_vertex[self.face_halfedges(f)]

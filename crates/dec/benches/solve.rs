@@ -12,12 +12,7 @@ use stokes_dec::solve::SpdSolver;
 
 fn torus_system(n_major: usize, n_minor: usize, t: f64) -> SparseColMat<usize, f64> {
     let mesh = stokes_complex::generators::torus(1.0, 0.3, n_major, n_minor).expect("torus");
-    let tris: Vec<[u32; 3]> = (0..mesh.num_faces())
-        .map(|f| {
-            let v = mesh.face_vertices(f);
-            [v[0], v[1], v[2]]
-        })
-        .collect();
+    let tris = mesh.triangles().expect("a triangle mesh");
     let c = cotan::assemble(mesh.num_vertices(), mesh.positions(), &tris).expect("assemble");
     let l = &c.laplacian;
     let mut trips = Vec::with_capacity(l.compute_nnz());

@@ -17,12 +17,7 @@ use stokes_dec::spectrum::{EigenOptions, MassMatrix, smallest_eigenpairs};
 
 fn torus_pencil(n_major: usize, n_minor: usize) -> (SparseColMat<usize, f64>, MassMatrix) {
     let mesh = stokes_complex::generators::torus(1.0, 0.3, n_major, n_minor).expect("torus");
-    let tris: Vec<[u32; 3]> = (0..mesh.num_faces())
-        .map(|f| {
-            let v = mesh.face_vertices(f);
-            [v[0], v[1], v[2]]
-        })
-        .collect();
+    let tris = mesh.triangles().expect("a triangle mesh");
     let c = cotan::assemble(mesh.num_vertices(), mesh.positions(), &tris).expect("assemble");
     (c.laplacian, MassMatrix::Diagonal(c.mass_voronoi))
 }
