@@ -10,10 +10,12 @@ use std::process::ExitCode;
 
 mod builtin;
 mod convert;
+mod denoise;
 mod info;
 mod input;
 mod operator;
 mod render;
+mod segment;
 mod spectrum;
 
 /// Discrete exterior calculus on cell complexes.
@@ -50,6 +52,24 @@ enum Command {
         Example: stokes spectrum --builtin sphere --degree 1 --k 10"
     )]
     Spectrum(spectrum::SpectrumArgs),
+    /// Restore, denoise or inpaint an image with the Ambrosio–Tortorelli model: a piecewise
+    /// smooth u and a discontinuity map v (low on edges). Without --image, a built-in noisy
+    /// image with its clean reference.
+    #[command(
+        after_help = "Example: stokes denoise              (the built-in noisy image; writes denoised.png)\n\
+        Example: stokes denoise --image noisy.png --out u.png --edges v.png --reference clean.png\n\
+        Example: stokes denoise --image crack.png --mask mask.png --eps 4,2,1,0.5,0.25 --out filled.png\n\
+        Example: stokes denoise --image photo.ppm --alpha 0.5 --lambda 0.02 --variant u0v1 --json"
+    )]
+    Denoise(denoise::DenoiseArgs),
+    /// Segment an image into the regions that the Ambrosio–Tortorelli discontinuity map
+    /// separates (a label image in distinct colours); several --lambda values give a scale
+    /// space.
+    #[command(
+        after_help = "Example: stokes segment --image noisy.png --out labels.png --json\n\
+        Example: stokes segment --image noisy.png --lambda 0.08,0.04,0.02,0.01 --scale-space scale --out labels.png"
+    )]
+    Segment(segment::SegmentArgs),
 }
 
 fn main() -> ExitCode {
@@ -59,6 +79,8 @@ fn main() -> ExitCode {
         Command::Convert(a) => convert::run(&a),
         Command::Operator(a) => operator::run(&a),
         Command::Spectrum(a) => spectrum::run(&a),
+        Command::Denoise(a) => denoise::run(&a),
+        Command::Segment(a) => segment::run(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -260,8 +260,16 @@ fn operators_as_matrix_market() {
     let out = tmp("L.mtx");
     let cells = tmp("L.cells");
     let v = json(&[
-        "operator", "--builtin", "sphere", "--op", "laplacian", "--out", out.to_str().unwrap(),
-        "--cells", cells.to_str().unwrap(), "--json",
+        "operator",
+        "--builtin",
+        "sphere",
+        "--op",
+        "laplacian",
+        "--out",
+        out.to_str().unwrap(),
+        "--cells",
+        cells.to_str().unwrap(),
+        "--json",
     ]);
     assert_eq!(v["rows"], 642);
     assert_eq!(v["diagonal"], false);
@@ -274,11 +282,25 @@ fn operators_as_matrix_market() {
     }
     assert!(sums.iter().all(|s| s.abs() < 1e-12));
     let text = std::fs::read_to_string(&cells).unwrap();
-    assert_eq!(text.lines().filter(|l| !l.starts_with('#')).count(), 2 * 642);
+    assert_eq!(
+        text.lines().filter(|l| !l.starts_with('#')).count(),
+        2 * 642
+    );
     // d0 rows are edges "a b" with a < b, entries −1 at a and +1 at b
     let d0 = tmp("d0.mtx");
     let dc = tmp("d0.cells");
-    json(&["operator", "--builtin", "disk", "--op", "d0", "--out", d0.to_str().unwrap(), "--cells", dc.to_str().unwrap(), "--json"]);
+    json(&[
+        "operator",
+        "--builtin",
+        "disk",
+        "--op",
+        "d0",
+        "--out",
+        d0.to_str().unwrap(),
+        "--cells",
+        dc.to_str().unwrap(),
+        "--json",
+    ]);
     let (_, _, e) = io::mtx::read_coordinate(&std::fs::read(&d0).unwrap()).unwrap();
     let text = std::fs::read_to_string(&dc).unwrap();
     let edges: Vec<Vec<usize>> = text
@@ -293,12 +315,58 @@ fn operators_as_matrix_market() {
     }
     // mixed exists for the mass only; degrees out of range are errors
     let m = tmp("M.mtx");
-    json(&["operator", "--builtin", "sphere", "--op", "mass", "--dual", "mixed", "--out", m.to_str().unwrap(), "--json"]);
-    fails(&["operator", "--builtin", "sphere", "--op", "star1", "--dual", "mixed", "--out", m.to_str().unwrap()]);
-    fails(&["operator", "--builtin", "sphere", "--op", "star3", "--out", m.to_str().unwrap()]);
-    fails(&["operator", "--builtin", "sphere", "--op", "frobnicate", "--out", m.to_str().unwrap()]);
+    json(&[
+        "operator",
+        "--builtin",
+        "sphere",
+        "--op",
+        "mass",
+        "--dual",
+        "mixed",
+        "--out",
+        m.to_str().unwrap(),
+        "--json",
+    ]);
+    fails(&[
+        "operator",
+        "--builtin",
+        "sphere",
+        "--op",
+        "star1",
+        "--dual",
+        "mixed",
+        "--out",
+        m.to_str().unwrap(),
+    ]);
+    fails(&[
+        "operator",
+        "--builtin",
+        "sphere",
+        "--op",
+        "star3",
+        "--out",
+        m.to_str().unwrap(),
+    ]);
+    fails(&[
+        "operator",
+        "--builtin",
+        "sphere",
+        "--op",
+        "frobnicate",
+        "--out",
+        m.to_str().unwrap(),
+    ]);
     // tetrahedral meshes and images work too
-    json(&["operator", "--builtin", "cube-tets", "--op", "star3", "--out", m.to_str().unwrap(), "--json"]);
+    json(&[
+        "operator",
+        "--builtin",
+        "cube-tets",
+        "--op",
+        "star3",
+        "--out",
+        m.to_str().unwrap(),
+        "--json",
+    ]);
     let out = stokes(&["operator", "--list"]);
     assert!(String::from_utf8_lossy(&out.stdout).contains("hodge-laplacian"));
 }
@@ -467,4 +535,309 @@ fn spectrum_of_one_forms_and_pictures() {
     let out = stokes(&["spectrum", "--help"]);
     assert!(out.status.success());
     assert!(String::from_utf8_lossy(&out.stdout).contains("Example:"));
+}
+
+/// A noisy 64 × 64 copy of the phase-field test scene (five flat regions), and its clean
+/// version, written as 8-bit PNGs.
+fn noisy_scene_files(tag: &str) -> (PathBuf, PathBuf) {
+    let n = 64;
+    let label = |x: usize, y: usize| {
+        let (fx, fy) = ((x as f64 + 0.5) / n as f64, (y as f64 + 0.5) / n as f64);
+        let (dx, dy) = (fx - 0.7, fy - 0.35);
+        if (0.08..0.45).contains(&fx) && (0.1..0.4).contains(&fy) {
+            1
+        } else if dx * dx + dy * dy < 0.04 {
+            2
+        } else if (0.1..0.45).contains(&fx) && (0.55..0.9).contains(&fy) {
+            3
+        } else if (0.62..0.85).contains(&fx) && (0.66..0.89).contains(&fy) {
+            4
+        } else {
+            0
+        }
+    };
+    let levels = [0.2, 0.8, 0.6, 0.9, 0.65];
+    let clean: Vec<f64> = (0..n * n).map(|p| levels[label(p % n, p / n)]).collect();
+    // a fixed pseudo-random Gaussian noise (SplitMix64 + Box–Muller), σ = 0.1
+    let mut s: u64 = 77;
+    let mut uniform = || {
+        s = s.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = s;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let noisy: Vec<f64> = clean
+        .iter()
+        .map(|&c| {
+            let (u1, u2) = (1.0 - uniform(), uniform());
+            let g = (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos();
+            (c + 0.1 * g).clamp(0.0, 1.0)
+        })
+        .collect();
+    let (pc, pn) = (
+        tmp(&format!("{tag}-clean.png")),
+        tmp(&format!("{tag}-noisy.png")),
+    );
+    let img = |v: Vec<f64>| stokes_complex::Image::new(n, n, 1, v).unwrap();
+    stokes_complex::raster::write_image(&pc, &img(clean), 8).unwrap();
+    stokes_complex::raster::write_image(&pn, &img(noisy), 8).unwrap();
+    (pc, pn)
+}
+
+#[test]
+fn denoise_runs_on_its_builtin_image_by_default() {
+    let dir = tmp("denoise-default");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_stokes"))
+        .arg("denoise")
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(err.contains("built-in"), "{err}");
+    assert!(err.contains("wrote denoised.png"), "{err}");
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("PSNR"), "{text}");
+    for f in ["denoised.png", "denoised-input.png", "denoised-edges.png"] {
+        assert!(dir.join(f).is_file(), "{f}");
+    }
+    let u = stokes_complex::raster::read_image(&dir.join("denoised.png")).unwrap();
+    assert_eq!((u.width(), u.height(), u.channels()), (192, 192, 3));
+    // --json: one object, PSNR measured against the built-in clean image
+    let v = json(&[
+        "denoise",
+        "--json",
+        "--out",
+        dir.join("j.png").to_str().unwrap(),
+    ]);
+    let (pin, pout) = (
+        v["psnr_input"].as_f64().unwrap(),
+        v["psnr_output"].as_f64().unwrap(),
+    );
+    assert!(pout > pin + 8.0, "{pin} → {pout}");
+    assert_eq!(v["builtin"], true);
+}
+
+#[test]
+fn denoise_json_reports_psnr_iterations_and_seconds() {
+    let (clean, noisy) = noisy_scene_files("dj");
+    let out = tmp("dj-u.png");
+    let edges = tmp("dj-v.png");
+    let segs = tmp("dj-labels.png");
+    let v = json(&[
+        "denoise",
+        "--image",
+        noisy.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--edges",
+        edges.to_str().unwrap(),
+        "--segments",
+        segs.to_str().unwrap(),
+        "--reference",
+        clean.to_str().unwrap(),
+        "--json",
+    ]);
+    for key in [
+        "psnr_input",
+        "psnr_output",
+        "snr_input",
+        "snr_output",
+        "iterations",
+        "seconds",
+        "stages",
+        "energy",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}: {v}");
+    }
+    let (pin, pout) = (
+        v["psnr_input"].as_f64().unwrap(),
+        v["psnr_output"].as_f64().unwrap(),
+    );
+    assert!(pout > pin + 8.0, "{pin} → {pout}");
+    assert_eq!(
+        v["iterations"].as_u64().unwrap(),
+        v["stages"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| s["iterations"].as_u64().unwrap())
+            .sum::<u64>()
+    );
+    assert!(v["seconds"].as_f64().unwrap() >= 0.0);
+    assert_eq!(v["regions"], 5);
+    for p in [&out, &edges, &segs] {
+        assert!(p.is_file(), "{}", p.display());
+    }
+    let labels = stokes_complex::raster::read_image(&segs).unwrap();
+    assert_eq!(labels.channels(), 3);
+    // without a reference the PSNRs are null; the other layout works too
+    let v = json(&[
+        "denoise",
+        "--image",
+        noisy.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--variant",
+        "u0v1",
+        "--max-iter",
+        "3",
+        "--json",
+    ]);
+    assert!(v["psnr_input"].is_null() && v["psnr_output"].is_null());
+    assert_eq!(v["variant"], "u0v1");
+    assert!(v["iterations"].as_u64().unwrap() <= 12);
+}
+
+#[test]
+fn denoise_refuses_bad_input_without_writing() {
+    let (_, noisy) = noisy_scene_files("bad");
+    let small = tmp("bad-mask.png");
+    stokes_complex::raster::write_image(
+        &small,
+        &stokes_complex::Image::new(10, 64, 1, vec![1.0; 640]).unwrap(),
+        8,
+    )
+    .unwrap();
+    let out = tmp("bad-out.png");
+    let _ = std::fs::remove_file(&out);
+    let n = noisy.to_str().unwrap();
+    let o = out.to_str().unwrap();
+    let err = fails(&[
+        "denoise",
+        "--image",
+        n,
+        "--mask",
+        small.to_str().unwrap(),
+        "--out",
+        o,
+    ]);
+    assert!(err.contains("mask") && err.contains("10×64"), "{err}");
+    for bad in [
+        ["--alpha", "0"],
+        ["--lambda", "-0.1"],
+        ["--eps", "2,0"],
+        ["--max-iter", "0"],
+        ["--lambda", "0.01,0.02"],
+    ] {
+        let err = fails(&["denoise", "--image", n, "--out", o, bad[0], bad[1]]);
+        assert!(err.contains(bad[0].trim_start_matches("--")), "{err}");
+    }
+    fails(&[
+        "denoise",
+        "--image",
+        tmp("no-such.png").to_str().unwrap(),
+        "--out",
+        o,
+    ]);
+    fails(&[
+        "denoise",
+        "--image",
+        n,
+        "--out",
+        tmp("u.xyz").to_str().unwrap(),
+    ]);
+    fails(&[
+        "denoise",
+        "--image",
+        n,
+        "--out",
+        o,
+        "--reference",
+        small.to_str().unwrap(),
+    ]);
+    assert!(!out.exists(), "no partial output");
+    // inpainting with a mask of the right size works
+    let mask = tmp("good-mask.png");
+    let m: Vec<f64> = (0..64 * 64)
+        .map(|p| {
+            if (30..34).contains(&(p / 64)) {
+                0.0
+            } else {
+                1.0
+            }
+        })
+        .collect();
+    stokes_complex::raster::write_image(
+        &mask,
+        &stokes_complex::Image::new(64, 64, 1, m).unwrap(),
+        8,
+    )
+    .unwrap();
+    let v = json(&[
+        "denoise",
+        "--image",
+        n,
+        "--mask",
+        mask.to_str().unwrap(),
+        "--out",
+        o,
+        "--json",
+    ]);
+    assert_eq!(v["unknown_pixels"], 4 * 64);
+    assert!(out.is_file());
+}
+
+#[test]
+fn segment_reports_the_regions_and_a_scale_space() {
+    let (_, noisy) = noisy_scene_files("seg");
+    let out = tmp("seg-labels.png");
+    let prefix = tmp("seg-scale");
+    let v = json(&[
+        "segment",
+        "--image",
+        noisy.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--lambda",
+        "0.04,0.01",
+        "--scale-space",
+        prefix.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(v["regions"], 5, "{v}");
+    assert_eq!(
+        v["sizes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| s.as_u64().unwrap())
+            .sum::<u64>(),
+        64 * 64
+    );
+    let series = v["scale_space"].as_array().unwrap();
+    assert_eq!(series.len(), 2);
+    assert_eq!(series[1]["regions"], 5);
+    assert!(out.is_file());
+    for k in ["00", "01"] {
+        for tag in ["u", "labels"] {
+            let p = tmp(&format!("seg-scale-{k}-{tag}.png"));
+            assert!(p.is_file(), "{}", p.display());
+        }
+    }
+    let err = fails(&[
+        "segment",
+        "--image",
+        noisy.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--alpha",
+        "-1",
+    ]);
+    assert!(err.contains("alpha"), "{err}");
+}
+
+#[test]
+fn denoise_and_segment_help_have_examples() {
+    for cmd in ["denoise", "segment"] {
+        let out = stokes(&[cmd, "--help"]);
+        assert!(out.status.success());
+        assert!(
+            String::from_utf8_lossy(&out.stdout).contains("Example: stokes"),
+            "{cmd}"
+        );
+    }
 }

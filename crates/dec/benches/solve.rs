@@ -19,8 +19,16 @@ fn torus_system(n_major: usize, n_minor: usize, t: f64) -> SparseColMat<usize, f
     let (cp, ri, v) = (l.symbolic().col_ptr(), l.symbolic().row_idx(), l.val());
     for j in 0..l.ncols() {
         for p in cp[j]..cp[j + 1] {
-            let m = if ri[p] == j { c.mass_barycentric[j] } else { 0.0 };
-            trips.push(Triplet { row: ri[p], col: j, val: m + t * v[p] });
+            let m = if ri[p] == j {
+                c.mass_barycentric[j]
+            } else {
+                0.0
+            };
+            trips.push(Triplet {
+                row: ri[p],
+                col: j,
+                val: m + t * v[p],
+            });
         }
     }
     SparseColMat::try_new_from_triplets(l.nrows(), l.ncols(), &trips).expect("matrix")
@@ -32,14 +40,34 @@ fn grid_laplacian(n: usize) -> SparseColMat<usize, f64> {
     let mut t = Vec::with_capacity(5 * n * n);
     for j in 0..n {
         for i in 0..n {
-            t.push(Triplet { row: id(i, j), col: id(i, j), val: 4.0 });
+            t.push(Triplet {
+                row: id(i, j),
+                col: id(i, j),
+                val: 4.0,
+            });
             if i + 1 < n {
-                t.push(Triplet { row: id(i + 1, j), col: id(i, j), val: -1.0 });
-                t.push(Triplet { row: id(i, j), col: id(i + 1, j), val: -1.0 });
+                t.push(Triplet {
+                    row: id(i + 1, j),
+                    col: id(i, j),
+                    val: -1.0,
+                });
+                t.push(Triplet {
+                    row: id(i, j),
+                    col: id(i + 1, j),
+                    val: -1.0,
+                });
             }
             if j + 1 < n {
-                t.push(Triplet { row: id(i, j + 1), col: id(i, j), val: -1.0 });
-                t.push(Triplet { row: id(i, j), col: id(i, j + 1), val: -1.0 });
+                t.push(Triplet {
+                    row: id(i, j + 1),
+                    col: id(i, j),
+                    val: -1.0,
+                });
+                t.push(Triplet {
+                    row: id(i, j),
+                    col: id(i, j + 1),
+                    val: -1.0,
+                });
             }
         }
     }
@@ -47,7 +75,9 @@ fn grid_laplacian(n: usize) -> SparseColMat<usize, f64> {
 }
 
 fn bench_system(c: &mut Criterion, name: &str, a: &SparseColMat<usize, f64>) {
-    let b: Vec<f64> = (0..a.nrows()).map(|i| ((i * 7919) % 1000) as f64 / 1000.0).collect();
+    let b: Vec<f64> = (0..a.nrows())
+        .map(|i| ((i * 7919) % 1000) as f64 / 1000.0)
+        .collect();
     let mut g = c.benchmark_group(name);
     g.sample_size(10);
     g.bench_function("analyse + factor + solve", |bench| {
@@ -57,7 +87,11 @@ fn bench_system(c: &mut Criterion, name: &str, a: &SparseColMat<usize, f64>) {
         })
     });
     let mut s = SpdSolver::new(a).expect("factor");
-    eprintln!("{name}: supernodal = {}, factor entries = {}", s.is_supernodal(), s.factor_len());
+    eprintln!(
+        "{name}: supernodal = {}, factor entries = {}",
+        s.is_supernodal(),
+        s.factor_len()
+    );
     let vals = a.val().to_vec();
     g.bench_function("numeric refactor", |bench| {
         bench.iter(|| s.refactor_values(black_box(&vals)).expect("refactor"))

@@ -619,10 +619,14 @@ impl<G: Geometry, N: Dimension> Calculus<G, N> {
     pub fn transpose<Da: InDim<N>, Pa: Primality, Db: InDim<N>, Pb: Primality>(
         &self,
         op: &Operator<Form<Da, Pa>, Form<Db, Pb>>,
-    ) -> Result<Operator<Form<Db::Complement, Pb::Opposite>, Form<Da::Complement, Pa::Opposite>>, DecError>
-    {
+    ) -> Result<
+        Operator<Form<Db::Complement, Pb::Opposite>, Form<Da::Complement, Pa::Opposite>>,
+        DecError,
+    > {
         if op.owner() != self.id {
-            return Err(DecError::WrongComplex { what: "an operator" });
+            return Err(DecError::WrongComplex {
+                what: "an operator",
+            });
         }
         Ok(self.typed(Arc::new(op.matrix().transpose()?)))
     }

@@ -97,7 +97,9 @@ pub use calculus::{Calculus, N0Complement};
 pub use degree::{
     D0, D1, D2, D3, Degree, Dim1, Dim2, Dim3, Dimension, Dual, InDim, Pred, Primal, Primality, Succ,
 };
-pub use dual::{Barycentric, Circumcentric, DualStructure, MixedVoronoi, Volumes, circumcentric_reference};
+pub use dual::{
+    Barycentric, Circumcentric, DualStructure, MixedVoronoi, Volumes, circumcentric_reference,
+};
 pub use error::DecError;
 pub use form::{Dual0, Dual1, Dual2, Dual3, Form, Primal0, Primal1, Primal2, Primal3};
 pub use geometry::{Geometry, Intrinsic, LocalSimplex, local_simplex};

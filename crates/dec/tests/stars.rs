@@ -345,13 +345,24 @@ fn triangle_fast_path_matches_the_flag_sum() {
         generators::torus(1.0, 0.35, 10, 7).unwrap(),
     ] {
         let (m, pos) = base.into_parts();
-        let pos: Vec<[f64; 3]> = pos.iter().map(|p| [p[0] + 0.1 * r(), p[1] + 0.1 * r(), p[2] + 0.1 * r()]).collect();
+        let pos: Vec<[f64; 3]> = pos
+            .iter()
+            .map(|p| [p[0] + 0.1 * r(), p[1] + 0.1 * r(), p[2] + 0.1 * r()])
+            .collect();
         let e = Embedded::new(m, pos).unwrap();
         let fast = Circumcentric.volumes(&e).unwrap();
         let slow = circumcentric_reference(&e).unwrap();
         for k in 0..3 {
-            for (a, b) in fast.dual[k].as_ref().unwrap().iter().zip(slow.dual[k].as_ref().unwrap()) {
-                assert!((a - b).abs() < 1e-12 * (1.0 + b.abs()), "k = {k}: {a} vs {b}");
+            for (a, b) in fast.dual[k]
+                .as_ref()
+                .unwrap()
+                .iter()
+                .zip(slow.dual[k].as_ref().unwrap())
+            {
+                assert!(
+                    (a - b).abs() < 1e-12 * (1.0 + b.abs()),
+                    "k = {k}: {a} vs {b}"
+                );
                 negative += usize::from(*b < 0.0);
             }
             for (a, b) in fast.primal[k].iter().zip(&slow.primal[k]) {

@@ -8,42 +8,53 @@
 //! the value array and the product `Bₖ[r, i] Bₖ[r, j]`. Refilling the values is then one pass
 //! over the slot maps, `O(Σₖ Σᵣ nnz(row r)²)`, without allocation.
 //!
-//! The matrix is stored in compressed sparse columns with **both** triangles (it is
-//! symmetric, so a column is also a row: the product `A x` gathers), rows sorted within each
-//! column and the diagonal always present — the form [`stokes_dec::solve::SpdSolver`] takes.
+//! The matrix is stored with both triangles in a fixed-width ("ELLPACK") layout: every row
+//! holds `width` entries (the largest row length; shorter rows are padded with zeros on the
+//! diagonal), so the product `A x` and the preconditioners run branch-free loops. A
+//! compressed-column copy of the pattern serves the sparse Cholesky factorisation.
 
 use crate::PhaseFieldError;
 use faer::sparse::{SparseColMat, SymbolicSparseColMat};
 use stokes_dec::Matrix;
-
-/// The slot map of one term `Bᵀ diag(w) B`.
-#[derive(Clone, Debug)]
-struct Term {
-    /// `row_ptr[r]..row_ptr[r + 1]` indexes the contributions of row `r` of `B`.
-    row_ptr: Vec<usize>,
-    /// The value slot each contribution adds to.
-    slot: Vec<u32>,
-    /// `B[r, i] B[r, j]` for the contribution's entry `(i, j)`.
-    coef: Vec<f64>,
-}
 
 /// A fixed-pattern symmetric matrix `Σₖ Bₖᵀ diag(wₖ) Bₖ + diag(d)` (see the module
 /// documentation).
 #[derive(Clone, Debug)]
 pub(crate) struct GramSystem {
     n: usize,
+    /// Entries per row.
+    width: usize,
+    /// Column of each entry (`n × width`, rows sorted, padding = the row itself).
+    idx: Vec<u32>,
+    /// Value of each entry (padding: 0).
+    val: Vec<f64>,
+    /// Position of each row's diagonal entry.
+    diag_pos: Vec<u32>,
+    /// The weights of all terms, concatenated; term k's start at `offsets[k]`.
+    weights: Vec<f64>,
+    offsets: Vec<usize>,
+    /// The slot map in gather form, fixed width: the entry at position s of `val` is
+    /// `Σ weights[src[q]] · coef[q]` over the `off_width` contributions `q` of s, plus, for
+    /// the diagonal of row j, over the `diag_width` contributions of j (padding points at
+    /// the zero weight kept after the last one).
+    off_width: usize,
+    off_src: Vec<u32>,
+    off_coef: Vec<f64>,
+    diag_width: usize,
+    diag_src: Vec<u32>,
+    diag_coef: Vec<f64>,
+    /// The compressed-column pattern (both triangles) and, per entry, its position in `val`.
     col_ptr: Vec<usize>,
     row_idx: Vec<usize>,
-    values: Vec<f64>,
-    diag_slot: Vec<u32>,
-    terms: Vec<Term>,
+    csc_pos: Vec<u32>,
 }
 
 impl GramSystem {
     /// Analyses the pattern of `Σₖ BₖᵀBₖ + I` for matrices `Bₖ` with `n` columns each.
     ///
     /// # Errors
-    /// [`PhaseFieldError::LengthMismatch`] if a `Bₖ` does not have `n` columns.
+    /// [`PhaseFieldError::LengthMismatch`] if a `Bₖ` does not have `n` columns,
+    /// [`PhaseFieldError::InvalidParameter`] if the pattern has more than 2³² entries.
     pub(crate) fn new(n: usize, terms: &[&Matrix]) -> Result<Self, PhaseFieldError> {
         // Rows of each B as (column, value) lists, by a counting sort of its triplets.
         let mut rows_of: Vec<(Vec<usize>, Vec<(usize, f64)>)> = Vec::with_capacity(terms.len());
@@ -76,74 +87,134 @@ impl GramSystem {
             }
             rows_of.push((ptr, entries));
         }
-        // The pattern: column j holds every i paired with j in some row, and j itself.
-        let mut cols: Vec<Vec<usize>> = (0..n).map(|j| vec![j]).collect();
+        // The pattern: row j holds every i paired with j in some row of a B, and j itself.
+        let mut rows: Vec<Vec<u32>> = (0..n).map(|j| vec![j as u32]).collect();
         for (ptr, entries) in &rows_of {
             for r in 0..ptr.len() - 1 {
                 let row = &entries[ptr[r]..ptr[r + 1]];
                 for &(i, _) in row {
                     for &(j, _) in row {
                         if i != j {
-                            cols[j].push(i);
+                            rows[j].push(i as u32);
                         }
                     }
                 }
             }
         }
-        let mut col_ptr = Vec::with_capacity(n + 1);
-        let mut row_idx = Vec::new();
-        col_ptr.push(0);
-        for c in &mut cols {
+        for c in &mut rows {
             c.sort_unstable();
             c.dedup();
-            row_idx.extend_from_slice(c);
-            col_ptr.push(row_idx.len());
         }
-        drop(cols);
-        if row_idx.len() > u32::MAX as usize {
+        let width = rows.iter().map(Vec::len).max().unwrap_or(1);
+        let total = n.saturating_mul(width);
+        if total > u32::MAX as usize {
             return Err(PhaseFieldError::InvalidParameter {
                 name: "system size",
-                value: row_idx.len().to_string(),
+                value: total.to_string(),
                 reason: "more than 2³² stored entries",
             });
         }
+        let mut idx = Vec::with_capacity(total);
+        let mut col_ptr = Vec::with_capacity(n + 1);
+        let mut row_idx = Vec::new();
+        let mut csc_pos = Vec::new();
+        col_ptr.push(0);
+        for (j, c) in rows.iter().enumerate() {
+            for (s, &i) in c.iter().enumerate() {
+                idx.push(i);
+                row_idx.push(i as usize);
+                csc_pos.push((j * width + s) as u32);
+            }
+            idx.extend(std::iter::repeat_n(j as u32, width - c.len()));
+            col_ptr.push(row_idx.len());
+        }
         let slot_of = |i: usize, j: usize| -> u32 {
-            let col = &row_idx[col_ptr[j]..col_ptr[j + 1]];
-            let k = col.binary_search(&i).expect("entry in the analysed pattern");
-            (col_ptr[j] + k) as u32
+            let k = rows[j]
+                .binary_search(&(i as u32))
+                .expect("entry in the analysed pattern");
+            (j * width + k) as u32
         };
-        let diag_slot: Vec<u32> = (0..n).map(|j| slot_of(j, j)).collect();
-        let mut out_terms = Vec::with_capacity(terms.len());
+        let diag_pos: Vec<u32> = (0..n).map(|j| slot_of(j, j)).collect();
+        // (slot, weight index, coefficient) of every contribution, sorted by slot
+        let mut offsets = Vec::with_capacity(terms.len());
+        let mut contrib: Vec<(u32, u32, f64)> = Vec::new();
+        let mut off = 0usize;
         for (ptr, entries) in &rows_of {
+            offsets.push(off);
             let m = ptr.len() - 1;
-            let mut row_ptr = Vec::with_capacity(m + 1);
-            let mut slot = Vec::new();
-            let mut coef = Vec::new();
-            row_ptr.push(0);
             for r in 0..m {
                 let row = &entries[ptr[r]..ptr[r + 1]];
                 for &(i, bi) in row {
                     for &(j, bj) in row {
-                        slot.push(slot_of(i, j));
-                        coef.push(bi * bj);
+                        contrib.push((slot_of(i, j), (off + r) as u32, bi * bj));
                     }
                 }
-                row_ptr.push(slot.len());
             }
-            out_terms.push(Term {
-                row_ptr,
-                slot,
-                coef,
+            off += m;
+        }
+        if off > u32::MAX as usize {
+            return Err(PhaseFieldError::InvalidParameter {
+                name: "system size",
+                value: off.to_string(),
+                reason: "more than 2³² weights",
             });
         }
-        let nnz = row_idx.len();
+        // bucket the contributions by slot: off-diagonal slots, and diagonals by row
+        let zero = off as u32; // the sentinel weight
+        let mut is_diag = vec![false; total];
+        for &p in &diag_pos {
+            is_diag[p as usize] = true;
+        }
+        let mut count = vec![0usize; total];
+        for c in &contrib {
+            count[c.0 as usize] += 1;
+        }
+        let off_width = (0..total)
+            .filter(|&s| !is_diag[s])
+            .map(|s| count[s])
+            .max()
+            .unwrap_or(0);
+        let diag_width = diag_pos
+            .iter()
+            .map(|&p| count[p as usize])
+            .max()
+            .unwrap_or(0);
+        let mut off_src = vec![zero; total * off_width];
+        let mut off_coef = vec![0.0; total * off_width];
+        let mut diag_src = vec![zero; n * diag_width];
+        let mut diag_coef = vec![0.0; n * diag_width];
+        let mut fill = vec![0usize; total];
+        for &(slot, src, coef) in &contrib {
+            let s = slot as usize;
+            let q = fill[s];
+            fill[s] += 1;
+            if is_diag[s] {
+                let j = s / width;
+                diag_src[j * diag_width + q] = src;
+                diag_coef[j * diag_width + q] = coef;
+            } else {
+                off_src[s * off_width + q] = src;
+                off_coef[s * off_width + q] = coef;
+            }
+        }
+        drop(contrib);
         Ok(GramSystem {
             n,
+            width,
+            val: vec![0.0; idx.len()],
+            idx,
+            diag_pos,
+            weights: vec![0.0; off + 1],
+            offsets,
+            off_width,
+            off_src,
+            off_coef,
+            diag_width,
+            diag_src,
+            diag_coef,
             col_ptr,
             row_idx,
-            values: vec![0.0; nnz],
-            diag_slot,
-            terms: out_terms,
+            csc_pos,
         })
     }
 
@@ -152,57 +223,152 @@ impl GramSystem {
         self.n
     }
 
-    /// The number of stored entries (both triangles).
+    /// The number of structurally nonzero entries (both triangles).
     pub(crate) fn nnz(&self) -> usize {
         self.row_idx.len()
     }
 
-    /// Refills the values: `Σₖ Bₖᵀ diag(weights[k]) Bₖ + diag(diag)`.
+    /// The weights of term `k` (one per row of `Bₖ`), to fill before
+    /// [`assemble`](Self::assemble).
+    pub(crate) fn weights_mut(&mut self, k: usize) -> &mut [f64] {
+        let end = self
+            .offsets
+            .get(k + 1)
+            .copied()
+            .unwrap_or(self.weights.len() - 1);
+        &mut self.weights[self.offsets[k]..end]
+    }
+
+    /// Refills the values from the current weights: `Σₖ Bₖᵀ diag(wₖ) Bₖ + diag(diag)`.
     ///
     /// # Panics
-    /// If the number of weight vectors or a length does not match (internal use only).
-    pub(crate) fn assemble(&mut self, weights: &[&[f64]], diag: &[f64]) {
-        assert_eq!(weights.len(), self.terms.len());
+    /// If `diag` does not have `n` values (internal use only).
+    pub(crate) fn assemble(&mut self, diag: &[f64]) {
         assert_eq!(diag.len(), self.n);
-        self.values.fill(0.0);
-        for (t, w) in self.terms.iter().zip(weights) {
-            assert_eq!(w.len() + 1, t.row_ptr.len());
-            for (r, &wr) in w.iter().enumerate() {
-                if wr == 0.0 {
-                    continue;
+        let w = &self.weights;
+        let ow = self.off_width;
+        if ow == 0 {
+            self.val.fill(0.0);
+        } else {
+            for ((v, src), coef) in self
+                .val
+                .iter_mut()
+                .zip(self.off_src.chunks_exact(ow))
+                .zip(self.off_coef.chunks_exact(ow))
+            {
+                let mut acc = 0.0;
+                for (&s, &c) in src.iter().zip(coef) {
+                    acc += w[s as usize] * c;
                 }
-                for p in t.row_ptr[r]..t.row_ptr[r + 1] {
-                    self.values[t.slot[p] as usize] += wr * t.coef[p];
-                }
+                *v = acc;
             }
         }
-        for (j, &d) in diag.iter().enumerate() {
-            self.values[self.diag_slot[j] as usize] += d;
+        let dw = self.diag_width;
+        for (j, (&p, &d)) in self.diag_pos.iter().zip(diag).enumerate() {
+            let mut acc = d;
+            for q in j * dw..(j + 1) * dw {
+                acc += w[self.diag_src[q] as usize] * self.diag_coef[q];
+            }
+            self.val[p as usize] = acc;
         }
     }
 
-    /// The values, in the order of the pattern.
-    pub(crate) fn values(&self) -> &[f64] {
-        &self.values
+    /// The diagonal's positions in the value array.
+    pub(crate) fn diag_positions(&self) -> &[u32] {
+        &self.diag_pos
+    }
+
+    /// Entries per row of the fixed-width layout.
+    pub(crate) fn width(&self) -> usize {
+        self.width
+    }
+
+    /// The fixed-width layout: columns and values, `width` per row.
+    pub(crate) fn ell(&self) -> (&[u32], &[f64]) {
+        (&self.idx, &self.val)
     }
 
     /// The diagonal.
     pub(crate) fn diagonal(&self) -> Vec<f64> {
-        self.diag_slot
+        self.diag_pos
             .iter()
-            .map(|&s| self.values[s as usize])
+            .map(|&s| self.val[s as usize])
             .collect()
     }
 
-    /// `y = A x` (a gather over the columns: `A` is symmetric).
+    /// The values in the order of the compressed-column pattern of
+    /// [`to_sparse`](Self::to_sparse).
+    pub(crate) fn csc_values(&self, out: &mut Vec<f64>) {
+        out.clear();
+        out.extend(self.csc_pos.iter().map(|&p| self.val[p as usize]));
+    }
+
+    /// `y = A x` (tests).
+    #[cfg(test)]
     pub(crate) fn matvec(&self, x: &[f64], y: &mut [f64]) {
-        for (j, yj) in y.iter_mut().enumerate() {
-            let mut acc = 0.0;
-            for p in self.col_ptr[j]..self.col_ptr[j + 1] {
-                acc += self.values[p] * x[self.row_idx[p]];
+        let mut d = [0.0];
+        self.matvec_dot::<1>(x, y, &mut d);
+    }
+
+    /// `y = A x` for `K` interleaved vectors (`x[i·K + c]` is entry i of vector c), and
+    /// `dots[c] = Σᵢ x[i·K + c] y[i·K + c]` in the same pass.
+    pub(crate) fn matvec_dot<const K: usize>(&self, x: &[f64], y: &mut [f64], dots: &mut [f64; K]) {
+        let w = self.width;
+        let mut dd = [0.0; K];
+        if K == 1 {
+            // two rows at a time: two independent accumulation chains
+            let pairs = self.n / 2;
+            let (idx, val) = (&self.idx[..2 * pairs * w], &self.val[..2 * pairs * w]);
+            for (j2, ((cols, vals), yj)) in idx
+                .chunks_exact(2 * w)
+                .zip(val.chunks_exact(2 * w))
+                .zip(y.chunks_exact_mut(2))
+                .enumerate()
+            {
+                let (c0, c1) = cols.split_at(w);
+                let (v0, v1) = vals.split_at(w);
+                let (mut a0, mut a1) = (0.0, 0.0);
+                for p in 0..w {
+                    a0 += v0[p] * x[c0[p] as usize];
+                    a1 += v1[p] * x[c1[p] as usize];
+                }
+                yj[0] = a0;
+                yj[1] = a1;
+                dd[0] += a0 * x[2 * j2] + a1 * x[2 * j2 + 1];
             }
-            *yj = acc;
+            if self.n % 2 == 1 {
+                let j = self.n - 1;
+                let mut a = 0.0;
+                for p in j * w..(j + 1) * w {
+                    a += self.val[p] * x[self.idx[p] as usize];
+                }
+                y[j] = a;
+                dd[0] += a * x[j];
+            }
+            *dots = dd;
+            return;
         }
+        for (j, ((cols, vals), yj)) in self
+            .idx
+            .chunks_exact(w)
+            .zip(self.val.chunks_exact(w))
+            .zip(y.chunks_exact_mut(K))
+            .enumerate()
+        {
+            let mut acc = [0.0; K];
+            for (&i, &a) in cols.iter().zip(vals) {
+                let xi = &x[K * i as usize..K * i as usize + K];
+                for c in 0..K {
+                    acc[c] += a * xi[c];
+                }
+            }
+            let xj = &x[K * j..K * j + K];
+            yj.copy_from_slice(&acc);
+            for c in 0..K {
+                dd[c] += acc[c] * xj[c];
+            }
+        }
+        *dots = dd;
     }
 
     /// The matrix as a faer sparse matrix (for the symbolic analysis of the factorisation).
@@ -214,7 +380,9 @@ impl GramSystem {
             None,
             self.row_idx.clone(),
         );
-        SparseColMat::new(sym, self.values.clone())
+        let mut v = Vec::new();
+        self.csc_values(&mut v);
+        SparseColMat::new(sym, v)
     }
 }
 
@@ -225,8 +393,9 @@ mod tests {
     fn dense(s: &GramSystem) -> Vec<Vec<f64>> {
         let mut d = vec![vec![0.0; s.n]; s.n];
         for j in 0..s.n {
-            for p in s.col_ptr[j]..s.col_ptr[j + 1] {
-                d[s.row_idx[p]][j] += s.values[p];
+            for p in 0..s.width {
+                let q = j * s.width + p;
+                d[s.idx[q] as usize][j] += s.val[q];
             }
         }
         d
@@ -238,7 +407,13 @@ mod tests {
         let b1 = Matrix::from_triplets(
             3,
             4,
-            &[(0, 0, 1.0), (0, 1, -1.0), (1, 1, 2.0), (1, 3, 0.5), (2, 2, 1.0)],
+            &[
+                (0, 0, 1.0),
+                (0, 1, -1.0),
+                (1, 1, 2.0),
+                (1, 3, 0.5),
+                (2, 2, 1.0),
+            ],
         )
         .unwrap();
         let b2 = Matrix::from_triplets(2, 4, &[(0, 0, 0.5), (0, 1, 0.5), (1, 3, -3.0)]).unwrap();
@@ -246,7 +421,9 @@ mod tests {
         let w1 = [2.0, 0.0, -1.0];
         let w2 = [3.0, 0.25];
         let d = [1.0, 2.0, 3.0, 4.0];
-        s.assemble(&[&w1, &w2], &d);
+        s.weights_mut(0).copy_from_slice(&w1);
+        s.weights_mut(1).copy_from_slice(&w2);
+        s.assemble(&d);
         let (b1d, b2d) = (b1.to_dense(), b2.to_dense());
         let mut want = vec![vec![0.0; 4]; 4];
         for i in 0..4 {
@@ -266,6 +443,16 @@ mod tests {
                 assert!((got[i][j] - want[i][j]).abs() < 1e-14, "({i},{j})");
             }
         }
+        // the compressed-column copy holds the same matrix
+        let sp = s.to_sparse();
+        let (cp, ri) = (sp.symbolic().col_ptr(), sp.symbolic().row_idx());
+        let mut from_csc = vec![vec![0.0; 4]; 4];
+        for j in 0..4 {
+            for p in cp[j]..cp[j + 1] {
+                from_csc[ri[p]][j] += sp.val()[p];
+            }
+        }
+        assert_eq!(from_csc, got);
         // the product gathers the same matrix
         let x = [1.0, -2.0, 0.5, 3.0];
         let mut y = [0.0; 4];
