@@ -34,30 +34,12 @@ impl PolygonComplex {
     /// [`ComplexError::IndexOutOfRange`], [`ComplexError::RepeatedVertex`],
     /// [`ComplexError::RepeatedCell`] (two faces with the same vertex set).
     pub fn new(n_vertices: usize, faces: &FaceList) -> Result<Self, ComplexError> {
-        if n_vertices == 0 || faces.is_empty() {
-            return Err(ComplexError::Empty);
-        }
+        // sizes, indices and repeated vertices, as for surfaces
+        crate::surface::validate_faces(n_vertices, faces)?;
         let mut keys: Vec<(Vec<u32>, usize)> = Vec::with_capacity(faces.len());
         let mut half: Vec<([u32; 2], usize)> = Vec::with_capacity(faces.indices().len());
         for (f, face) in faces.iter().enumerate() {
-            if face.len() < 3 {
-                return Err(ComplexError::BadCellSize {
-                    cell: f,
-                    len: face.len(),
-                    expected: "a face needs at least 3 vertices",
-                });
-            }
             for (i, &v) in face.iter().enumerate() {
-                if v as usize >= n_vertices {
-                    return Err(ComplexError::IndexOutOfRange {
-                        cell: f,
-                        vertex: v as u64,
-                        n_vertices,
-                    });
-                }
-                if face[..i].contains(&v) {
-                    return Err(ComplexError::RepeatedVertex { cell: f, vertex: v });
-                }
                 let w = face[(i + 1) % face.len()];
                 half.push(([v.min(w), v.max(w)], f));
             }

@@ -72,7 +72,10 @@ impl Clone for SurfaceMesh {
 }
 
 /// Checks sizes and indices of a face list; returns the face starts.
-fn validate_faces(n_vertices: usize, faces: &FaceList) -> Result<Vec<u32>, ComplexError> {
+pub(crate) fn validate_faces(
+    n_vertices: usize,
+    faces: &FaceList,
+) -> Result<Vec<u32>, ComplexError> {
     if faces.is_empty() || n_vertices == 0 {
         return Err(ComplexError::Empty);
     }
