@@ -7,6 +7,7 @@
 //!   readers, writers, generators.
 //! - [`dec`] (`stokes-dec`): typed forms and operators, Hodge stars, Laplacians, SPD solves.
 //! - [`phasefield`] (`stokes-phasefield`): the Ambrosio–Tortorelli model.
+//! - [`topology`] (`stokes-topology`): exact integer homology (Betti numbers, torsion).
 //!
 //! ```
 //! use stokes::complex::{generators, CellComplex};
@@ -19,3 +20,4 @@
 pub use stokes_complex as complex;
 pub use stokes_dec as dec;
 pub use stokes_phasefield as phasefield;
+pub use stokes_topology as topology;

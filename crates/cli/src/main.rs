@@ -11,6 +11,7 @@ use std::process::ExitCode;
 mod builtin;
 mod convert;
 mod denoise;
+mod homology;
 mod info;
 mod input;
 mod operator;
@@ -70,6 +71,15 @@ enum Command {
         Example: stokes segment --image noisy.png --lambda 0.08,0.04,0.02,0.01 --scale-space scale --out labels.png"
     )]
     Segment(segment::SegmentArgs),
+    /// Integral homology in every degree: Betti numbers and torsion coefficients (exact Smith
+    /// normal form), with χ, orientability, components, boundary loops and genus. Without an
+    /// input, the built-in genus-2 surface.
+    #[command(
+        after_help = "Example: stokes homology --builtin klein-bottle --json\n\
+        Example: stokes homology --mesh bunny.obj\n\
+        Example: stokes homology              (the built-in genus-2 surface)"
+    )]
+    Homology(homology::HomologyArgs),
 }
 
 fn main() -> ExitCode {
@@ -81,6 +91,7 @@ fn main() -> ExitCode {
         Command::Spectrum(a) => spectrum::run(&a),
         Command::Denoise(a) => denoise::run(&a),
         Command::Segment(a) => segment::run(&a),
+        Command::Homology(a) => homology::run(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

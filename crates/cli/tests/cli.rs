@@ -841,3 +841,31 @@ fn denoise_and_segment_help_have_examples() {
         );
     }
 }
+
+#[test]
+fn homology_of_the_klein_bottle_and_the_default_genus_two() {
+    let v = json(&["homology", "--builtin", "klein-bottle", "--json"]);
+    assert_eq!(v["betti"], serde_json::json!([1, 1, 0]), "{v}");
+    assert_eq!(v["torsion"], serde_json::json!([[], [2], []]), "{v}");
+    assert_eq!(v["orientable"], false);
+    assert_eq!(v["euler_characteristic"], 0);
+    assert!(v["genus"].is_null());
+    let v = json(&["homology", "--json"]);
+    for key in [
+        "euler_characteristic",
+        "orientable",
+        "components",
+        "boundary_loops",
+        "betti",
+        "torsion",
+        "genus",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    assert_eq!(v["betti"], serde_json::json!([1, 4, 1]), "{v}");
+    assert_eq!(v["genus"], 2);
+    assert_eq!(v["euler_characteristic"], -2);
+    assert_eq!(v["boundary_loops"], 0);
+    let help = stokes(&["homology", "--help"]);
+    assert!(String::from_utf8_lossy(&help.stdout).contains("Example: stokes homology"));
+}
