@@ -914,13 +914,8 @@ fn write_inner(w: &mut dyn Write, mesh: &MeshData, format: PlyFormat) -> std::io
                 writeln!(w)?;
             }
             for (f, face) in mesh.faces.iter().enumerate() {
-                write!(w, "{}", face.len())?;
-                for v in face {
-                    write!(w, " {v}")?;
-                }
-                if let Some(c) = &mesh.face_colors {
-                    write!(w, " {} {} {}", c[f][0], c[f][1], c[f][2])?;
-                }
+                let color = mesh.face_colors.as_ref().map(|c| c[f]);
+                super::text::write_face_record(&mut w, face, color)?;
                 for a in &mesh.face_attributes {
                     write!(w, " {:?}", a.values[f])?;
                 }

@@ -194,6 +194,23 @@ impl<'a> Tokens<'a> {
     }
 }
 
+/// Writes the ASCII face record shared by OFF and ASCII PLY: the corner count, the vertex
+/// indices and, if given, an RGB colour (no newline, so formats can append more).
+pub(crate) fn write_face_record<W: std::io::Write + ?Sized>(
+    w: &mut W,
+    face: &[u32],
+    color: Option<[u8; 3]>,
+) -> std::io::Result<()> {
+    write!(w, "{}", face.len())?;
+    for v in face {
+        write!(w, " {v}")?;
+    }
+    if let Some(c) = color {
+        write!(w, " {} {} {}", c[0], c[1], c[2])?;
+    }
+    Ok(())
+}
+
 /// Physical lines of `bytes` with 1-based numbers, a trailing `\r` removed.
 pub(crate) fn lines(bytes: &[u8]) -> impl Iterator<Item = (usize, &[u8])> {
     let mut rest = bytes;
