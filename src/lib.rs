@@ -8,6 +8,7 @@
 //! - [`dec`] (`stokes-dec`): typed forms and operators, Hodge stars, Laplacians, SPD solves.
 //! - [`phasefield`] (`stokes-phasefield`): the Ambrosio–Tortorelli model.
 //! - [`topology`] (`stokes-topology`): exact integer homology (Betti numbers, torsion).
+//! - [`fields`] (`stokes-fields`): Ricci flow, connections, holonomy, cross fields.
 //!
 //! ```
 //! use stokes::complex::{generators, CellComplex};
@@ -19,5 +20,6 @@
 
 pub use stokes_complex as complex;
 pub use stokes_dec as dec;
+pub use stokes_fields as fields;
 pub use stokes_phasefield as phasefield;
 pub use stokes_topology as topology;
