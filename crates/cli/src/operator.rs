@@ -5,10 +5,10 @@ use clap::{Args, ValueEnum};
 use serde_json::json;
 use std::io::Write;
 use std::path::PathBuf;
-use stokes_complex::{CellComplex, Embedded, PolygonComplex};
+use stokes_complex::{CellComplex, Embedded, PolygonComplex, SurfaceMesh};
 use stokes_dec::{
-    Barycentric, Calculus, CellIndex, Circumcentric, Dim2, Dim3, Dimension, Geometry, MixedVoronoi,
-    OPERATOR_NAMES,
+    Barycentric, Calculus, CellIndex, Circumcentric, Dim2, Dim3, Dimension, Geometry,
+    IntrinsicTriangulation, MixedVoronoi, OPERATOR_NAMES, Weighted,
 };
 
 /// The dual structure to build stars from.
@@ -20,7 +20,23 @@ pub enum DualChoice {
     Barycentric,
     /// Mixed Voronoi vertex areas (Meyer et al. 2003); only for star0 and mass.
     Mixed,
+    /// Weighted (power) dual of the vertex weights in --weights (de Goes et al. 2014).
+    Weighted,
+    /// Circumcentric dual of the intrinsic Delaunay triangulation of the surface (edge flips,
+    /// lengths only); only the vertex-indexed operators: laplacian, mass, star0, star0-inv,
+    /// hodge-laplacian0.
+    IntrinsicDelaunay,
 }
+
+/// The operators `--dual intrinsic-delaunay` provides: those indexed by vertices only (the
+/// intrinsic edges and triangles are not the input's).
+const VERTEX_OPERATORS: &[&str] = &[
+    "laplacian",
+    "mass",
+    "star0",
+    "star0-inv",
+    "hodge-laplacian0",
+];
 
 /// Arguments of `stokes operator`.
 #[derive(Args, Debug)]
@@ -33,6 +49,15 @@ pub struct OperatorArgs {
     /// The dual structure.
     #[arg(long, value_enum, default_value_t = DualChoice::Circumcentric)]
     dual: DualChoice,
+    /// For --dual weighted: a text file of one weight per vertex (power distance
+    /// |x − p_i|² − w_i), separated by spaces or newlines, in vertex order.
+    #[arg(long, value_name = "FILE")]
+    weights: Option<PathBuf>,
+    /// For --dual intrinsic-delaunay: add the smallest constant to every edge length so that
+    /// each triangle inequality holds with margin EPS × (mean edge length) (intrinsic
+    /// mollification, Sharp & Crane 2020; changes the metric).
+    #[arg(long, value_name = "EPS")]
+    mollify: Option<f64>,
     /// The Matrix Market file to write.
     #[arg(long, value_name = "FILE.mtx", required_unless_present = "list")]
     out: Option<PathBuf>,
@@ -66,6 +91,44 @@ pub fn run(a: &OperatorArgs) -> crate::CliResult<()> {
         )
         .into());
     }
+    if a.weights.is_some() != (a.dual == DualChoice::Weighted) {
+        return Err("--dual weighted and --weights FILE go together".into());
+    }
+    if a.mollify.is_some() && a.dual != DualChoice::IntrinsicDelaunay {
+        return Err("--mollify applies to --dual intrinsic-delaunay only".into());
+    }
+    if a.dual == DualChoice::IntrinsicDelaunay {
+        if !VERTEX_OPERATORS.contains(&op) {
+            return Err(format!(
+                "--dual intrinsic-delaunay provides only the vertex-indexed operators ({}), not {op}: \
+                 the intrinsic edges and triangles are not the input's",
+                VERTEX_OPERATORS.join(", ")
+            )
+            .into());
+        }
+        return match a.input.load()? {
+            Input::Mesh(mesh, _) if mesh.tets.is_empty() => {
+                let surface = SurfaceMesh::new(mesh.positions.len(), &mesh.faces)?;
+                let embedded = Embedded::new(surface, mesh.positions.clone())?;
+                let mut idt = IntrinsicTriangulation::from_embedded(&embedded)?;
+                let delta = match a.mollify {
+                    Some(eps) => idt.mollify(eps)?,
+                    None => 0.0,
+                };
+                let flips = idt.flip_to_delaunay()?;
+                let extra =
+                    json!({ "dual": "intrinsic-delaunay", "flips": flips, "mollify_delta": delta });
+                if !a.json {
+                    eprintln!(
+                        "intrinsic Delaunay triangulation: {flips} flips, lengths mollified by {delta:e}"
+                    );
+                }
+                let calc = Calculus::<_, Dim2>::new(idt)?;
+                write_operator(&calc, a, op, extra)
+            }
+            _ => Err("--dual intrinsic-delaunay needs a triangle surface mesh".into()),
+        };
+    }
     match a.input.load()? {
         Input::Mesh(mesh, _) if !mesh.tets.is_empty() => {
             let c = mesh.to_simplicial()?;
@@ -88,7 +151,69 @@ fn dispatch<G: Geometry, N: Dimension>(g: G, a: &OperatorArgs, op: &str) -> crat
         DualChoice::Circumcentric => Calculus::with_dual(g, Circumcentric)?,
         DualChoice::Barycentric => Calculus::with_dual(g, Barycentric)?,
         DualChoice::Mixed => Calculus::with_dual(g, MixedVoronoi)?,
+        DualChoice::Weighted => {
+            let path = a
+                .weights
+                .as_ref()
+                .ok_or("--dual weighted needs --weights FILE")?;
+            let w = read_weights(path)?;
+            if w.len() != g.num_cells(0) {
+                return Err(format!(
+                    "{}: {} weights for {} vertices",
+                    path.display(),
+                    w.len(),
+                    g.num_cells(0)
+                )
+                .into());
+            }
+            Calculus::with_dual(g, Weighted::new(w)?)?
+        }
+        DualChoice::IntrinsicDelaunay => {
+            return Err("--dual intrinsic-delaunay needs a triangle surface mesh".into());
+        }
     };
+    write_operator(&calc, a, op, json!({}))
+}
+
+/// Reads one weight per vertex: numbers separated by whitespace, any number per line.
+fn read_weights(path: &std::path::Path) -> crate::CliResult<Vec<f64>> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("{}: cannot read the weights: {e}", path.display()))?;
+    let mut w = Vec::new();
+    for (line, content) in text.lines().enumerate() {
+        for tok in content.split_whitespace() {
+            match tok.parse::<f64>() {
+                Ok(x) if x.is_finite() => w.push(x),
+                Ok(_) => {
+                    return Err(format!(
+                        "{} line {}: weight {tok} is not finite",
+                        path.display(),
+                        line + 1
+                    )
+                    .into());
+                }
+                Err(_) => {
+                    return Err(format!(
+                        "{} line {}: {tok:?} is not a number",
+                        path.display(),
+                        line + 1
+                    )
+                    .into());
+                }
+            }
+        }
+    }
+    Ok(w)
+}
+
+/// Writes the named operator of `calc` (and its cells), prints the summary; `extra` holds
+/// fields added to the JSON summary.
+fn write_operator<G: Geometry, N: Dimension>(
+    calc: &Calculus<G, N>,
+    a: &OperatorArgs,
+    op: &str,
+    extra: serde_json::Value,
+) -> crate::CliResult<()> {
     let named = calc.operator_by_name(op)?;
     let out = a.out.as_ref().ok_or("--out is required")?;
     stokes_complex::io::write_atomic(out, |w| named.matrix.write_matrix_market(w))?;
@@ -98,7 +223,7 @@ fn dispatch<G: Geometry, N: Dimension>(g: G, a: &OperatorArgs, op: &str) -> crat
             write_cells(w, calc.geometry(), "columns", named.cols)
         })?;
     }
-    let summary = json!({
+    let mut summary = json!({
         "operator": op,
         "dual": calc.dual_name(),
         "rows": named.matrix.nrows(),
@@ -109,6 +234,11 @@ fn dispatch<G: Geometry, N: Dimension>(g: G, a: &OperatorArgs, op: &str) -> crat
         "column_cells": describe(named.cols),
         "out": out.display().to_string(),
     });
+    if let (Some(s), Some(e)) = (summary.as_object_mut(), extra.as_object()) {
+        for (k, v) in e {
+            s.insert(k.clone(), v.clone());
+        }
+    }
     if a.json {
         println!("{summary}");
     } else {

@@ -117,4 +117,50 @@ pub enum DecError {
         /// The tolerance asked for.
         tolerance: f64,
     },
+    /// The intrinsic Delaunay flip loop reached its cap without reaching a Delaunay
+    /// triangulation (a guard against endless flipping on degenerate input).
+    #[error(
+        "intrinsic Delaunay flipping stopped after {flips} flips (the limit) with edges still to check"
+    )]
+    FlipLimit {
+        /// The flips done.
+        flips: usize,
+        /// The cap.
+        limit: usize,
+    },
+    /// An edge flip produced an unusable length or a degenerate triangle.
+    #[error(
+        "flipping edge {edge} gives length {length:e} and a triangle of area {area:e}; the quad is degenerate"
+    )]
+    FlipFailed {
+        /// The edge being flipped.
+        edge: usize,
+        /// The new length computed for it.
+        length: f64,
+        /// The smaller area of the two new triangles.
+        area: f64,
+    },
+    /// A 2-cell that is not a triangle (or whose three edges do not close into a loop)
+    /// where an operator needs triangles (the simplicial wedge, Whitney forms).
+    #[error(
+        "2-cell {face} has {edges} edges forming no oriented triangle; {operator} needs triangles"
+    )]
+    NotATriangle {
+        /// The offending 2-cell.
+        face: usize,
+        /// Its number of edges.
+        edges: usize,
+        /// The operator asked for.
+        operator: &'static str,
+    },
+    /// A numeric parameter is out of its range.
+    #[error("{name} = {value} is invalid: {reason}")]
+    InvalidParameter {
+        /// The parameter.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// What it must be.
+        reason: &'static str,
+    },
 }

@@ -10,7 +10,9 @@
 //! codifferentials and Laplacians on request, caches them, and hands out typed
 //! [`Operator`]s that compose with `*`. [`solve`] factors the resulting SPD systems with
 //! faer's sparse Cholesky, reusing the symbolic analysis; [`cotan`] assembles the cotangent
-//! Laplacian of a triangle mesh straight from an index list.
+//! Laplacian of a triangle mesh straight from an index list. [`Weighted`] is the power
+//! (orthogonal) dual of vertex weights; [`intrinsic`] flips a surface to its intrinsic
+//! Delaunay triangulation (optionally mollified) for robust Laplacians on bad meshes.
 //!
 //! ```
 //! use stokes_complex::{generators, CellComplex};
@@ -87,11 +89,16 @@ mod dual;
 mod error;
 mod form;
 mod geometry;
+pub mod intrinsic;
+mod lie;
 mod matrix;
 mod named;
 mod operator;
 pub mod solve;
 pub mod spectrum;
+mod wedge;
+mod weighted;
+pub mod whitney;
 
 pub use calculus::{Calculus, N0Complement};
 pub use degree::{
@@ -103,6 +110,10 @@ pub use dual::{
 pub use error::DecError;
 pub use form::{Dual0, Dual1, Dual2, Dual3, Form, Primal0, Primal1, Primal2, Primal3};
 pub use geometry::{Geometry, Intrinsic, LocalSimplex, local_simplex};
+pub use intrinsic::{IntrinsicLaplacian, IntrinsicTriangulation, intrinsic_delaunay_laplacian};
 pub use matrix::Matrix;
 pub use named::{CellIndex, NamedOperator, OPERATOR_NAMES};
 pub use operator::{Operator, Space};
+pub use wedge::WedgeDegree;
+pub use weighted::{Weighted, weighted_circumcenter, weighted_reference};
+pub use whitney::{TangentFrame, Triangles, WhitneyFace};

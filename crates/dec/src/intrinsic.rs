@@ -1,0 +1,671 @@
+//! Intrinsic Delaunay triangulations and intrinsic mollification: robust cotangent Laplacians
+//! on bad meshes from edge lengths alone.
+//!
+//! * **Intrinsic Delaunay triangulation** (Bobenko & Springborn, "A discrete Laplace–Beltrami
+//!   operator for simplicial surfaces", DCG 2007; Fisher, Springborn, Schröder, Bobenko, "An
+//!   algorithm for the construction of intrinsic Delaunay triangulations with applications to
+//!   digital geometry processing", 2007). The surface, as a metric, is kept; its triangulation
+//!   is changed by flipping every edge that is not locally Delaunay (the two angles opposite
+//!   it sum to more than π, i.e. `cot α + cot β < 0`) until none is left. Every quantity is
+//!   computed from edge lengths: a flipped edge's length comes from laying the two triangles
+//!   out flat in the plane. The data structure (half-edges with twins over the fixed vertex
+//!   set, multi-edges allowed) follows Sharp, Soliman & Crane, "Navigating intrinsic
+//!   triangulations", ACM TOG 2019. The cotangent weights of an intrinsic Delaunay
+//!   triangulation are non-negative, so its Laplacian satisfies the maximum principle.
+//! * **Intrinsic mollification** (Sharp & Crane, "A Laplacian for nonmanifold triangle
+//!   meshes", SGP 2020): adding one small constant δ to every edge length so that every
+//!   triangle inequality holds with a margin. It *changes the metric* (by δ per edge) and is
+//!   opt-in.
+//!
+//! [`IntrinsicTriangulation`] is itself a complex with a metric (it implements
+//! [`CellComplex`] and [`Geometry`]), so [`Calculus::new`](crate::Calculus::new) on it gives
+//! every operator of the calculus; [`intrinsic_delaunay_laplacian`] is the one-call Laplacian
+//! and mass matrix in the input's vertex indexing.
+
+use crate::DecError;
+use crate::cotan::{self, CotanMatrices};
+use crate::geometry::Geometry;
+use faer::sparse::SparseColMat;
+use stokes_complex::{
+    CellComplex, CellShape, ComplexError, Embedded, Embedding, Incidence, NONE, SurfaceMesh,
+};
+
+/// The relative tolerance of the Delaunay predicate: an edge is flipped only when
+/// `cot α + cot β < −TOL·(1 + |cot α| + |cot β|)`, so that rounding on (nearly) cocircular quads
+/// cannot make two flips undo each other forever.
+pub const DELAUNAY_TOLERANCE: f64 = 1e-12;
+
+/// The default cap on the number of flips, per edge: [`IntrinsicTriangulation::flip_to_delaunay`]
+/// stops with [`DecError::FlipLimit`] after `FLIPS_PER_EDGE · #edges + 1000` flips. (Real
+/// meshes need far fewer: typically a fraction of an edge count.)
+pub const FLIPS_PER_EDGE: usize = 100;
+
+/// A triangulation of a surface by intrinsic (geodesic) triangles over the vertex set of an
+/// input [`SurfaceMesh`], with one length per edge.
+///
+/// **Numbering and orientation.** Vertices are the input's, in its order. Edges keep the
+/// input's ids: a flip replaces edge `e` by the other diagonal of its quad, under the same id
+/// (so edge `e` is an input edge unless [`is_original`](Self::is_original) says otherwise);
+/// each edge is oriented from its lower to its higher vertex index, as everywhere in the
+/// workspace. Triangles keep their ids too: a flip rewrites the two triangles of the quad,
+/// keeping their orientation (the input must be orientable). ∂₁\[a, b\] = b − a and ∂₂ of a
+/// triangle is the sum of its edges, + where its vertex loop runs from the lower to the
+/// higher vertex of the edge, exactly as for [`SurfaceMesh`].
+///
+/// After flips two edges may join the same two vertices (a multi-edge): the triangulation is
+/// then a Δ-complex rather than a simplicial complex, which the calculus handles (incidence is
+/// all it reads). Every triangle has three distinct vertices.
+///
+/// ```
+/// use stokes_complex::{EdgeLengths, Embedded, SurfaceMesh};
+/// use stokes_dec::{Calculus, Dim2, IntrinsicTriangulation};
+/// // a rhombus split along its long diagonal: the two angles opposite it are 2 × 120°
+/// let s = 3f64.sqrt();
+/// let pts = vec![[-s, 0.0, 0.0], [s, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, -1.0, 0.0]];
+/// let mesh = SurfaceMesh::from_triangles(4, &[[0, 1, 2], [1, 0, 3]]).unwrap();
+/// let mesh = Embedded::new(mesh, pts).unwrap();
+/// let mut idt = IntrinsicTriangulation::from_embedded(&mesh).unwrap();
+/// assert_eq!(idt.flip_to_delaunay().unwrap(), 1);
+/// let e = idt.edge_vertices().iter().position(|&v| v == [2, 3]).unwrap();
+/// assert!((idt.lengths()[e] - 2.0).abs() < 1e-12); // the short diagonal
+/// assert!(idt.non_delaunay_edges().unwrap().is_empty());
+/// let calc = Calculus::<_, Dim2>::new(&idt).unwrap(); // every operator on it
+/// let l = calc.laplacian().unwrap();
+/// assert_eq!(l.matrix().nrows(), 4);
+/// ```
+#[derive(Clone, Debug)]
+pub struct IntrinsicTriangulation {
+    n_vertices: usize,
+    /// Vertex loop of every triangle; half-edge `3f + c` runs from `faces[f][c]` to
+    /// `faces[f][(c + 1) % 3]`.
+    faces: Vec<[u32; 3]>,
+    twin: Vec<u32>,
+    he_edge: Vec<u32>,
+    edge_vertices: Vec<[u32; 2]>,
+    edge_he: Vec<u32>,
+    lengths: Vec<f64>,
+    original: Vec<bool>,
+    flips: usize,
+    delta: f64,
+    boundary: [Incidence; 2],
+}
+
+/// The Delaunay predicate on the two cotangents opposite an edge (finite numbers).
+fn locally_delaunay(a: f64, b: f64) -> bool {
+    a + b >= -DELAUNAY_TOLERANCE * (1.0 + a.abs() + b.abs())
+}
+
+fn next(h: usize) -> usize {
+    if h % 3 == 2 { h - 2 } else { h + 1 }
+}
+
+fn prev(h: usize) -> usize {
+    if h % 3 == 0 { h + 2 } else { h - 1 }
+}
+
+/// The area of a triangle from its lengths by Heron's formula in Kahan's stable sorted form;
+/// `None` when it is not positive and finite (a violated or tight triangle inequality, a NaN).
+fn heron(a: f64, b: f64, c: f64) -> Option<f64> {
+    let mut s = [a, b, c];
+    s.sort_by(|x, y| y.total_cmp(x));
+    let (a, b, c) = (s[0], s[1], s[2]);
+    let q = (a + (b + c)) * (c - (a - b)) * (c + (a - b)) * (a + (b - c));
+    let area = 0.25 * q.sqrt();
+    (q > 0.0 && area.is_finite() && area > 0.0).then_some(area)
+}
+
+impl IntrinsicTriangulation {
+    /// The (not yet flipped) intrinsic triangulation of `mesh` with edge lengths `lengths`
+    /// (one per edge of `mesh`, in its edge order).
+    ///
+    /// The triangle inequalities are not checked here (so that [`mollify`](Self::mollify) can
+    /// repair them first); [`flip_to_delaunay`](Self::flip_to_delaunay) checks them.
+    ///
+    /// # Errors
+    /// * [`DecError::Unsupported`] if a face is not a triangle or the mesh is not orientable.
+    /// * [`DecError::Complex`] with [`ComplexError::LengthMismatch`] for a wrong number of
+    ///   lengths, or [`ComplexError::InvalidLength`] naming the first edge whose length is not
+    ///   positive and finite.
+    pub fn new(mesh: &SurfaceMesh, lengths: &[f64]) -> Result<Self, DecError> {
+        let unsupported = |reason: String| DecError::Unsupported {
+            operator: "intrinsic triangulation".into(),
+            dual: "intrinsic-delaunay".into(),
+            reason,
+        };
+        let Some(faces) = mesh.triangles() else {
+            let f = (0..mesh.num_faces())
+                .find(|&f| mesh.face_len(f) != 3)
+                .unwrap_or(0);
+            return Err(unsupported(format!("face {f} is not a triangle")));
+        };
+        if !mesh.is_orientable() {
+            return Err(unsupported(
+                "the surface is not orientable; flips need a coherent orientation".into(),
+            ));
+        }
+        let ne = mesh.num_edges();
+        if lengths.len() != ne {
+            return Err(ComplexError::LengthMismatch {
+                what: "edge lengths",
+                expected: ne,
+                got: lengths.len(),
+            }
+            .into());
+        }
+        if let Some(e) = lengths.iter().position(|l| !(l.is_finite() && *l > 0.0)) {
+            return Err(ComplexError::InvalidLength {
+                edge: e,
+                length: lengths[e],
+            }
+            .into());
+        }
+        let nh = mesh.num_halfedges();
+        let mut t = IntrinsicTriangulation {
+            n_vertices: mesh.num_vertices(),
+            faces,
+            twin: (0..nh).map(|h| mesh.twin(h)).collect(),
+            he_edge: (0..nh).map(|h| mesh.edge(h) as u32).collect(),
+            edge_vertices: (0..ne).map(|e| mesh.edge_vertices(e)).collect(),
+            edge_he: (0..ne).map(|e| mesh.edge_halfedge(e) as u32).collect(),
+            lengths: lengths.to_vec(),
+            original: vec![true; ne],
+            flips: 0,
+            delta: 0.0,
+            boundary: [Incidence::zero(0, 0), Incidence::zero(0, 0)],
+        };
+        t.rebuild_incidence()?;
+        Ok(t)
+    }
+
+    /// The intrinsic triangulation of an embedded surface, with the lengths of its edges.
+    ///
+    /// # Errors
+    /// As [`new`](Self::new); an edge of zero length is [`ComplexError::InvalidLength`].
+    pub fn from_embedded(mesh: &Embedded<SurfaceMesh>) -> Result<Self, DecError> {
+        let lengths: Vec<f64> = (0..mesh.num_edges())
+            .map(|e| {
+                let [a, b] = mesh.edge_vertices(e);
+                let (p, q) = (
+                    mesh.vertex_position(a as usize),
+                    mesh.vertex_position(b as usize),
+                );
+                ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt()
+            })
+            .collect();
+        Self::new(mesh.complex(), &lengths)
+    }
+
+    /// The Delaunay triangulation in one call: [`new`](Self::new), then
+    /// [`mollify`](Self::mollify) if `mollify_eps` is given, then
+    /// [`flip_to_delaunay`](Self::flip_to_delaunay).
+    ///
+    /// # Errors
+    /// Those of the three steps.
+    pub fn delaunay(
+        mesh: &SurfaceMesh,
+        lengths: &[f64],
+        mollify_eps: Option<f64>,
+    ) -> Result<Self, DecError> {
+        let mut t = Self::new(mesh, lengths)?;
+        if let Some(eps) = mollify_eps {
+            t.mollify(eps)?;
+        }
+        t.flip_to_delaunay()?;
+        Ok(t)
+    }
+
+    /// Intrinsic mollification (Sharp & Crane 2020): adds the smallest constant
+    /// `δ = max(0, max over the corners of (ε − (ℓ_ij + ℓ_jk − ℓ_ki)))` to **every** edge
+    /// length, with `ε = eps · (mean edge length)`, so that afterwards every triangle
+    /// inequality holds with margin ε: `ℓ_ij + ℓ_jk − ℓ_ki ≥ ε` at every corner. This changes
+    /// the metric (each length by δ; nothing when the margin already holds). Returns δ (also
+    /// kept, see [`mollify_delta`](Self::mollify_delta)). Typical `eps`: `1e-6`…`1e-4`.
+    ///
+    /// # Errors
+    /// [`DecError::InvalidParameter`] for an `eps` that is negative or not finite.
+    pub fn mollify(&mut self, eps: f64) -> Result<f64, DecError> {
+        if !(eps.is_finite() && eps >= 0.0) {
+            return Err(DecError::InvalidParameter {
+                name: "mollification eps",
+                value: eps,
+                reason: "it must be finite and ≥ 0 (in units of the mean edge length)",
+            });
+        }
+        if self.lengths.is_empty() {
+            return Ok(0.0);
+        }
+        let mean = self.lengths.iter().sum::<f64>() / self.lengths.len() as f64;
+        let margin = eps * mean;
+        let mut delta = 0.0f64;
+        for f in 0..self.faces.len() {
+            let l = self.face_lengths(f);
+            for c in 0..3 {
+                // corner c: the two edges at it minus the opposite one
+                let slack = l[(c + 1) % 3] + l[(c + 2) % 3] - l[c];
+                delta = delta.max(margin - slack);
+            }
+        }
+        if delta > 0.0 {
+            for l in &mut self.lengths {
+                *l += delta;
+            }
+            self.delta += delta;
+        }
+        Ok(delta.max(0.0))
+    }
+
+    /// The lengths of triangle `f` opposite its corners 0, 1, 2.
+    fn face_lengths(&self, f: usize) -> [f64; 3] {
+        let h = 3 * f;
+        [
+            self.lengths[self.he_edge[h + 1] as usize],
+            self.lengths[self.he_edge[h + 2] as usize],
+            self.lengths[self.he_edge[h] as usize],
+        ]
+    }
+
+    /// The area of triangle `f`.
+    ///
+    /// # Errors
+    /// [`DecError::InvalidMetric`] naming the triangle if its lengths violate (or meet with
+    /// equality) a triangle inequality.
+    pub fn area(&self, f: usize) -> Result<f64, DecError> {
+        let [a, b, c] = self.face_lengths(f);
+        heron(a, b, c).ok_or(DecError::InvalidMetric { simplex: f, dim: 2 })
+    }
+
+    /// The total area Σ |t|, unchanged by flips (up to rounding).
+    ///
+    /// # Errors
+    /// As [`area`](Self::area).
+    pub fn total_area(&self) -> Result<f64, DecError> {
+        (0..self.faces.len()).map(|f| self.area(f)).sum()
+    }
+
+    /// `cot α + cot β` for an interior edge (α, β the angles opposite it), `None` on the
+    /// boundary. The error names a triangle that cannot be realised.
+    fn cot_sum(&self, e: usize) -> Result<Option<(f64, f64)>, DecError> {
+        let h = self.edge_he[e] as usize;
+        let t = self.twin[h];
+        if t == NONE {
+            return Ok(None);
+        }
+        let t = t as usize;
+        let cot = |h: usize| -> Result<f64, DecError> {
+            // the angle opposite half-edge h, in its triangle
+            let f = h / 3;
+            let a = self.lengths[self.he_edge[h] as usize];
+            let b = self.lengths[self.he_edge[next(h)] as usize];
+            let c = self.lengths[self.he_edge[prev(h)] as usize];
+            let area = heron(a, b, c).ok_or(DecError::InvalidMetric { simplex: f, dim: 2 })?;
+            let x = (b * b + c * c - a * a) / (4.0 * area);
+            if x.is_finite() {
+                Ok(x)
+            } else {
+                Err(DecError::InvalidMetric { simplex: f, dim: 2 })
+            }
+        };
+        Ok(Some((cot(h)?, cot(t)?)))
+    }
+
+    /// True when edge `e` is locally Delaunay: a boundary edge, or an interior one with
+    /// `cot α + cot β ≥ −TOL·(1 + |cot α| + |cot β|)` ([`DELAUNAY_TOLERANCE`]), i.e. α + β ≤ π up
+    /// to rounding.
+    ///
+    /// # Errors
+    /// [`DecError::InvalidMetric`] naming a triangle at `e` that its lengths cannot realise.
+    pub fn is_delaunay_edge(&self, e: usize) -> Result<bool, DecError> {
+        Ok(match self.cot_sum(e)? {
+            None => true,
+            Some((a, b)) => locally_delaunay(a, b),
+        })
+    }
+
+    /// The edges that are not locally Delaunay (empty after
+    /// [`flip_to_delaunay`](Self::flip_to_delaunay) succeeded, except for the unflippable ones
+    /// it reports).
+    ///
+    /// # Errors
+    /// As [`is_delaunay_edge`](Self::is_delaunay_edge).
+    pub fn non_delaunay_edges(&self) -> Result<Vec<usize>, DecError> {
+        let mut out = Vec::new();
+        for e in 0..self.lengths.len() {
+            if !self.is_delaunay_edge(e)? {
+                out.push(e);
+            }
+        }
+        Ok(out)
+    }
+
+    /// Flips edges until every edge is locally Delaunay, with the default cap of
+    /// `FLIPS_PER_EDGE · #edges + 1000` flips ([`FLIPS_PER_EDGE`]). Returns the number of flips
+    /// done by this call.
+    ///
+    /// # Errors
+    /// See [`flip_to_delaunay_with_limit`](Self::flip_to_delaunay_with_limit).
+    pub fn flip_to_delaunay(&mut self) -> Result<usize, DecError> {
+        let limit = FLIPS_PER_EDGE
+            .saturating_mul(self.lengths.len())
+            .saturating_add(1000);
+        self.flip_to_delaunay_with_limit(limit)
+    }
+
+    /// Flips edges until every edge is locally Delaunay, at most `max_flips` times.
+    ///
+    /// All triangles are checked first. Then a stack of edges to check (initially every
+    /// interior edge) is worked through: an edge with `cot α + cot β < −TOL·(1 + |cot α| + |cot β|)`
+    /// is flipped (`TOL` = [`DELAUNAY_TOLERANCE`], so exactly cocircular quads, such as the
+    /// squares of a regular grid, are left alone) — the quad `i, l, j, k` around `e = ij` is laid out in the plane from its
+    /// five lengths (i at the origin, j on the x axis, k above and l below it) and the new
+    /// length is `|p_k − p_l| = √((x_k − x_l)² + (y_k − y_l)²)`, a sum of squares — and the
+    /// four outer edges of the quad are pushed again. Every predicate is evaluated on finite
+    /// numbers (a non-finite cotangent is an error, never a silent stop or continue). Edges
+    /// whose quad has the same vertex on both sides (`k = l`, a vertex of degree 2) cannot be
+    /// flipped without creating a loop; they are left as they are and show up in
+    /// [`non_delaunay_edges`](Self::non_delaunay_edges).
+    ///
+    /// Runs in O(#edges + #flips). Returns the flips done.
+    ///
+    /// # Errors
+    /// * [`DecError::InvalidMetric`] naming the first triangle whose lengths violate a triangle
+    ///   inequality (or meet it with equality); [`mollify`](Self::mollify) first repairs that.
+    /// * [`DecError::FlipFailed`] naming the edge if a flip produced a non-finite length or a
+    ///   degenerate triangle.
+    /// * [`DecError::FlipLimit`] with the count if `max_flips` flips were not enough.
+    pub fn flip_to_delaunay_with_limit(&mut self, max_flips: usize) -> Result<usize, DecError> {
+        for f in 0..self.faces.len() {
+            self.area(f)?;
+        }
+        let ne = self.lengths.len();
+        let mut stack: Vec<u32> = (0..ne as u32)
+            .rev()
+            .filter(|&e| self.twin[self.edge_he[e as usize] as usize] != NONE)
+            .collect();
+        let mut queued = vec![false; ne];
+        for &e in &stack {
+            queued[e as usize] = true;
+        }
+        let mut done = 0usize;
+        let result = loop {
+            let Some(e) = stack.pop() else {
+                break Ok(done);
+            };
+            let e = e as usize;
+            queued[e] = false;
+            let Some((a, b)) = self.cot_sum(e)? else {
+                continue;
+            };
+            if locally_delaunay(a, b) {
+                continue;
+            }
+            if done >= max_flips {
+                break Err(DecError::FlipLimit {
+                    flips: done,
+                    limit: max_flips,
+                });
+            }
+            match self.flip(e) {
+                Ok(Some(outer)) => {
+                    done += 1;
+                    for o in outer {
+                        let o = o as usize;
+                        if !queued[o] && self.twin[self.edge_he[o] as usize] != NONE {
+                            queued[o] = true;
+                            stack.push(o as u32);
+                        }
+                    }
+                }
+                Ok(None) => {}
+                Err(err) => break Err(err),
+            }
+        };
+        self.flips += done;
+        self.rebuild_incidence()?;
+        result
+    }
+
+    /// Flips interior edge `e`; returns the four outer edges of its quad, or `None` when it
+    /// cannot be flipped (`k = l`).
+    fn flip(&mut self, e: usize) -> Result<Option<[u32; 4]>, DecError> {
+        let h = self.edge_he[e] as usize;
+        let t = self.twin[h] as usize;
+        let (f, g) = (h / 3, t / 3);
+        let (hn, hp, tn, tp) = (next(h), prev(h), next(t), prev(t));
+        let i = self.faces[f][h % 3];
+        let j = self.faces[f][hn % 3];
+        let k = self.faces[f][hp % 3];
+        let l = self.faces[g][tp % 3];
+        if k == l {
+            return Ok(None);
+        }
+        let len = |x: usize| self.lengths[self.he_edge[x] as usize];
+        let (lij, ljk, lki, lil, llj) = (self.lengths[e], len(hn), len(hp), len(tn), len(tp));
+        let fail = |length: f64, area: f64| DecError::FlipFailed {
+            edge: e,
+            length,
+            area,
+        };
+        let af = heron(lij, ljk, lki).ok_or(fail(f64::NAN, 0.0))?;
+        let ag = heron(lij, lil, llj).ok_or(fail(f64::NAN, 0.0))?;
+        let xk = (lij * lij + lki * lki - ljk * ljk) / (2.0 * lij);
+        let yk = 2.0 * af / lij;
+        let xl = (lij * lij + lil * lil - llj * llj) / (2.0 * lij);
+        let yl = -2.0 * ag / lij;
+        let lkl = ((xk - xl) * (xk - xl) + (yk - yl) * (yk - yl)).sqrt();
+        // the new triangles (k, i, l) and (l, j, k)
+        let a1 = heron(lki, lil, lkl);
+        let a2 = heron(llj, ljk, lkl);
+        let (Some(_), Some(_)) = (a1, a2) else {
+            return Err(fail(lkl, a1.unwrap_or(0.0).min(a2.unwrap_or(0.0))));
+        };
+        if !(lkl.is_finite() && lkl > 0.0) {
+            return Err(fail(lkl, 0.0));
+        }
+        let outer = [hp, tn, tp, hn]; // k→i, i→l, l→j, j→k
+        let saved: Vec<(u32, u32)> = outer
+            .iter()
+            .map(|&x| (self.he_edge[x], self.twin[x]))
+            .collect();
+        self.faces[f] = [k, i, l];
+        self.faces[g] = [l, j, k];
+        let slots = [3 * f, 3 * f + 1, 3 * g, 3 * g + 1];
+        for (&slot, &(edge, tw)) in slots.iter().zip(&saved) {
+            self.he_edge[slot] = edge;
+            self.twin[slot] = tw;
+            if tw != NONE {
+                self.twin[tw as usize] = slot as u32;
+            }
+            self.edge_he[edge as usize] = slot as u32;
+        }
+        let (d1, d2) = (3 * f + 2, 3 * g + 2);
+        self.he_edge[d1] = e as u32;
+        self.he_edge[d2] = e as u32;
+        self.twin[d1] = d2 as u32;
+        self.twin[d2] = d1 as u32;
+        self.edge_he[e] = d1 as u32;
+        self.edge_vertices[e] = [k.min(l), k.max(l)];
+        self.lengths[e] = lkl;
+        self.original[e] = false;
+        Ok(Some([saved[0].0, saved[1].0, saved[2].0, saved[3].0]))
+    }
+
+    fn rebuild_incidence(&mut self) -> Result<(), DecError> {
+        let ne = self.edge_vertices.len();
+        let d1 = Incidence::from_columns(
+            self.n_vertices,
+            (0..=ne).map(|e| 2 * e).collect(),
+            self.edge_vertices.iter().flatten().copied().collect(),
+            [-1i8, 1].repeat(ne),
+        )?;
+        let nh = self.he_edge.len();
+        let signs = (0..nh)
+            .map(|h| {
+                let from = self.faces[h / 3][h % 3];
+                if from == self.edge_vertices[self.he_edge[h] as usize][0] {
+                    1
+                } else {
+                    -1
+                }
+            })
+            .collect();
+        let d2 = Incidence::from_columns(
+            ne,
+            (0..=self.faces.len()).map(|f| 3 * f).collect(),
+            self.he_edge.clone(),
+            signs,
+        )?;
+        self.boundary = [d1, d2];
+        Ok(())
+    }
+
+    /// The number of vertices (the input's).
+    pub fn num_vertices(&self) -> usize {
+        self.n_vertices
+    }
+
+    /// The triangles' vertex loops (ids as the input's faces).
+    pub fn triangles(&self) -> &[[u32; 3]] {
+        &self.faces
+    }
+
+    /// The endpoints (lower, higher) of every edge.
+    pub fn edge_vertices(&self) -> &[[u32; 2]] {
+        &self.edge_vertices
+    }
+
+    /// The edge lengths, by edge.
+    pub fn lengths(&self) -> &[f64] {
+        &self.lengths
+    }
+
+    /// True when edge `e` is still the input's edge `e` (never flipped).
+    pub fn is_original(&self, e: usize) -> bool {
+        self.original[e]
+    }
+
+    /// The flips done so far (by every call of the flip functions).
+    pub fn num_flips(&self) -> usize {
+        self.flips
+    }
+
+    /// The total length δ added by [`mollify`](Self::mollify) (0 if it never changed anything).
+    pub fn mollify_delta(&self) -> f64 {
+        self.delta
+    }
+
+    /// The lengths of every triangle opposite its corners 0, 1, 2 (the input of
+    /// [`cotan::assemble_intrinsic`]).
+    pub fn corner_opposite_lengths(&self) -> Vec<[f64; 3]> {
+        (0..self.faces.len())
+            .map(|f| self.face_lengths(f))
+            .collect()
+    }
+
+    /// The cotangent matrices of this triangulation ([`cotan::assemble_intrinsic`] on its
+    /// triangles and lengths): rows and columns are the input's vertices.
+    ///
+    /// # Errors
+    /// Those of [`cotan::assemble_intrinsic`] (a degenerate triangle).
+    pub fn cotan_matrices(&self) -> Result<CotanMatrices, DecError> {
+        cotan::assemble_intrinsic(
+            self.n_vertices,
+            &self.faces,
+            &self.corner_opposite_lengths(),
+        )
+    }
+}
+
+impl CellComplex for IntrinsicTriangulation {
+    fn dim(&self) -> usize {
+        2
+    }
+    fn num_cells(&self, k: usize) -> usize {
+        match k {
+            0 => self.n_vertices,
+            1 => self.edge_vertices.len(),
+            2 => self.faces.len(),
+            _ => 0,
+        }
+    }
+    fn boundary(&self, k: usize) -> Result<&Incidence, ComplexError> {
+        match k {
+            1 | 2 => Ok(&self.boundary[k - 1]),
+            _ => Err(ComplexError::DegreeOutOfRange { k, dim: 2 }),
+        }
+    }
+    /// Vertices: `[v]`; edges: `[lower, higher]`; triangles: the vertex loop.
+    fn cell_vertices(&self, k: usize, i: usize) -> Vec<u32> {
+        match k {
+            0 => vec![i as u32],
+            1 => self.edge_vertices[i].to_vec(),
+            _ => self.faces[i].to_vec(),
+        }
+    }
+    fn cell_shape(&self) -> CellShape {
+        CellShape::Simplex
+    }
+}
+
+impl Geometry for IntrinsicTriangulation {
+    fn edge_length(&self, e: usize) -> f64 {
+        self.lengths[e]
+    }
+}
+
+/// The intrinsic Delaunay Laplacian of a surface, with its mass matrix and what it took.
+#[derive(Clone, Debug)]
+pub struct IntrinsicLaplacian {
+    /// `L = d₀ᵀ ⋆₁ d₀` on the intrinsic Delaunay triangulation, positive semidefinite, rows
+    /// and columns the input's vertices: `L_ij = −Σ_{edges ij} ½(cot α + cot β)` (summed over
+    /// the intrinsic edges joining i and j, one cotangent on a boundary edge),
+    /// `L_ii = −Σ_j L_ij`. Off-diagonal entries of interior edges are ≤ 0 up to rounding
+    /// (Delaunay edges have `cot α + cot β ≥ 0`; nothing is clamped); a boundary edge is never
+    /// flipped and keeps its single cotangent, negative when the angle opposite it is obtuse. libigl's `intrinsic_delaunay_cotmatrix`
+    /// returns `−L` (its `cotmatrix` convention, `½(cot α + cot β)` off the diagonal, negative
+    /// semidefinite), with the same factor ½.
+    pub laplacian: SparseColMat<usize, f64>,
+    /// The circumcentric vertex areas ⋆₀ of the intrinsic Delaunay triangulation (its Voronoi
+    /// areas, signed as in [`CotanMatrices::mass_circumcentric`]); they sum to the total area.
+    pub mass: Vec<f64>,
+    /// The number of flips done.
+    pub flips: usize,
+    /// The δ mollification added to every length (0 without mollification).
+    pub mollify_delta: f64,
+    /// The triangulation itself.
+    pub triangulation: IntrinsicTriangulation,
+}
+
+/// The cotangent Laplacian `L = d₀ᵀ⋆₁d₀` and the mass ⋆₀ computed on the intrinsic Delaunay
+/// triangulation of `mesh` with edge lengths `lengths`, after an optional intrinsic
+/// mollification with margin `mollify_eps` (in units of the mean edge length). Rows and
+/// columns are the input's vertices; see [`IntrinsicLaplacian`] for the signs and libigl's
+/// convention.
+///
+/// ```
+/// use stokes_complex::{generators, EdgeLengths};
+/// use stokes_dec::intrinsic_delaunay_laplacian;
+/// let sphere = generators::icosphere(2).unwrap();
+/// let lengths = EdgeLengths::from_embedding(&sphere).unwrap();
+/// let idl = intrinsic_delaunay_laplacian(sphere.complex(), lengths.as_slice(), None).unwrap();
+/// assert_eq!(idl.flips, 0); // the icosphere is Delaunay already
+/// assert_eq!(idl.laplacian.nrows(), 162);
+/// ```
+///
+/// # Errors
+/// Those of [`IntrinsicTriangulation::delaunay`] and
+/// [`IntrinsicTriangulation::cotan_matrices`].
+pub fn intrinsic_delaunay_laplacian(
+    mesh: &SurfaceMesh,
+    lengths: &[f64],
+    mollify_eps: Option<f64>,
+) -> Result<IntrinsicLaplacian, DecError> {
+    let t = IntrinsicTriangulation::delaunay(mesh, lengths, mollify_eps)?;
+    let m = t.cotan_matrices()?;
+    Ok(IntrinsicLaplacian {
+        laplacian: m.laplacian,
+        mass: m.mass_circumcentric,
+        flips: t.num_flips(),
+        mollify_delta: t.mollify_delta(),
+        triangulation: t,
+    })
+}
