@@ -3,7 +3,11 @@
 use crate::input::{Input, InputArgs};
 use clap::Args;
 use serde_json::{Value, json};
-use stokes_complex::{CellComplex, PolygonComplex};
+use std::io::Write;
+use std::path::PathBuf;
+use stokes_complex::io::IoError;
+use stokes_complex::{CellComplex, PolygonComplex, SurfaceMesh};
+use stokes_topology::EdgePath;
 
 /// Arguments of `stokes homology`.
 #[derive(Args, Debug)]
@@ -13,6 +17,39 @@ pub struct HomologyArgs {
     /// Print one JSON object on stdout instead of text.
     #[arg(long)]
     json: bool,
+    /// Write the homology generators of a surface mesh (tree-cotree loops, a basis of H₁) to
+    /// this OBJ file: the mesh vertices as `v` lines and one closed polyline `l` per loop.
+    #[arg(long, value_name = "FILE.obj")]
+    generators: Option<PathBuf>,
+}
+
+/// Writes the vertices and one closed `l` polyline per loop (1-based OBJ indices).
+fn write_generators(
+    w: &mut dyn Write,
+    positions: &[[f64; 3]],
+    loops: &[EdgePath],
+) -> Result<(), IoError> {
+    let err = |source| IoError::Io {
+        path: PathBuf::new(),
+        source,
+    };
+    writeln!(
+        w,
+        "# stokes homology generators: {} loops (tree-cotree basis of H1)",
+        loops.len()
+    )
+    .map_err(err)?;
+    for p in positions {
+        writeln!(w, "v {:?} {:?} {:?}", p[0], p[1], p[2]).map_err(err)?;
+    }
+    for l in loops {
+        let mut line = String::from("l");
+        for v in &l.vertices {
+            line.push_str(&format!(" {}", v + 1));
+        }
+        writeln!(w, "{line}").map_err(err)?;
+    }
+    Ok(())
 }
 
 /// The report for one complex.
@@ -55,12 +92,32 @@ pub fn run(a: &HomologyArgs) -> crate::CliResult<()> {
     {
         args.builtin = Some("genus2".into());
     }
+    let mut generators = None;
     let (name, mut m) = match args.load()? {
-        Input::Mesh(mesh, name) if !mesh.tets.is_empty() => (name, report(&mesh.to_simplicial()?)?),
-        Input::Mesh(mesh, name) => (
-            name,
-            report(&PolygonComplex::new(mesh.positions.len(), &mesh.faces)?)?,
-        ),
+        Input::Mesh(mesh, name) if !mesh.tets.is_empty() => {
+            if a.generators.is_some() {
+                return Err("--generators needs a surface mesh, not a tetrahedral one".into());
+            }
+            (name, report(&mesh.to_simplicial()?)?)
+        }
+        Input::Mesh(mesh, name) => {
+            if let Some(path) = &a.generators {
+                let surface = SurfaceMesh::new(mesh.positions.len(), &mesh.faces)
+                    .map_err(|e| format!("--generators needs a manifold surface: {e}"))?;
+                let loops = stokes_topology::homology_generators(&surface)?;
+                stokes_complex::io::write_atomic(path, |w| {
+                    write_generators(w, &mesh.positions, &loops)
+                })?;
+                generators = Some((loops.len(), path.display().to_string()));
+            }
+            (
+                name,
+                report(&PolygonComplex::new(mesh.positions.len(), &mesh.faces)?)?,
+            )
+        }
+        _ if a.generators.is_some() => {
+            return Err("--generators needs a surface mesh (--mesh or a built-in surface)".into());
+        }
         Input::Image(img, name) => (name, report(&img.grid(1.0)?)?),
         Input::Volume(vol, name) => {
             let solid = vol.threshold(args.threshold).to_cubical(vol.spacing)?;
@@ -68,6 +125,9 @@ pub fn run(a: &HomologyArgs) -> crate::CliResult<()> {
         }
     };
     m.insert("input".into(), json!(name));
+    if let Some((count, _)) = &generators {
+        m.insert("generators".into(), json!(count));
+    }
     if a.json {
         println!("{}", Value::Object(m));
         return Ok(());
@@ -92,6 +152,9 @@ pub fn run(a: &HomologyArgs) -> crate::CliResult<()> {
             other => other.to_string(),
         };
         println!("{}: {text}", k.replace('_', " "));
+    }
+    if let Some((count, path)) = generators {
+        println!("generators: {count} loops, wrote {path}");
     }
     Ok(())
 }
