@@ -16,6 +16,9 @@ pub const NAMES: &[&str] = &[
     "cube-tets",
     "voxel-ball",
     "voxel-torus",
+    "noisy-cube",
+    "voxel-cube",
+    "voxel-cylinder",
 ];
 
 /// The built-in volume called `name`, if it is one.
@@ -25,6 +28,13 @@ pub fn volume(name: &str) -> crate::CliResult<Option<GrayVolume>> {
         "voxel-torus" => Some(GrayVolume::from_binary(&generators::voxel_torus(
             32, 0.6, 0.25,
         )?)),
+        // a 24³ cube (margin 4) and a cylinder of radius 8 and height 16 in 24³
+        "voxel-cube" => Some(GrayVolume::from_binary(
+            &stokes_phasefield::digital::voxel_cube(24, 4)?,
+        )),
+        "voxel-cylinder" => Some(GrayVolume::from_binary(
+            &stokes_phasefield::digital::voxel_cylinder(24, 8.0, 4)?,
+        )),
         _ => None,
     })
 }
@@ -40,6 +50,13 @@ pub fn mesh(name: &str) -> crate::CliResult<MeshData> {
         "disk" => MeshData::from_surface(&generators::disk(8, 24)?),
         "annulus" => MeshData::from_surface(&generators::annulus(0.5, 1.0, 6, 32)?),
         "genus2" => MeshData::from_surface(&generators::genus_surface(2, 4)?),
+        // the unit cube with 16 squares per side edge (3072 triangles) and Gaussian vertex
+        // noise of σ = 1% of its side (seed 1)
+        "noisy-cube" => MeshData::from_surface(&stokes_phasefield::mesh::add_vertex_noise(
+            &stokes_phasefield::mesh::cube_mesh(16)?,
+            0.01,
+            1,
+        )?),
         "cube-tets" => {
             let c = generators::cube_tetrahedra(4, 1.0)?;
             let positions = c.positions().to_vec();
@@ -58,4 +75,59 @@ pub fn mesh(name: &str) -> crate::CliResult<MeshData> {
             return Err(format!("unknown built-in '{other}' (known: {})", NAMES.join(", ")).into());
         }
     })
+}
+
+/// The built-in sphere-like mesh of `stokes ricci`: a cube with `n × n` squares per side (each
+/// split into two triangles), projected radially to the unit sphere, and the ids of its 8
+/// corners (the cube's cone points, `x + 2y + 4z` for the corner `(x, y, z) ∈ {0, 1}³`).
+/// Faces are oriented outwards; 6n² + 2 vertices, 12n² faces.
+pub fn cube_sphere(
+    n: usize,
+) -> crate::CliResult<(
+    stokes_complex::Embedded<stokes_complex::SurfaceMesh>,
+    [usize; 8],
+)> {
+    use std::collections::HashMap;
+    if n == 0 {
+        return Err("the cube sphere needs n ≥ 1".into());
+    }
+    let mut ids: HashMap<[usize; 3], u32> = HashMap::new();
+    let mut pos: Vec<[f64; 3]> = Vec::new();
+    let mut tris: Vec<[u32; 3]> = Vec::new();
+    for a in 0..3 {
+        for side in [0, n] {
+            // (b, c, a) right-handed on the + side, swapped on the − side: outward normals
+            let (b, c) = if side == n {
+                ((a + 1) % 3, (a + 2) % 3)
+            } else {
+                ((a + 2) % 3, (a + 1) % 3)
+            };
+            for i in 0..n {
+                for j in 0..n {
+                    let mut q = [0u32; 4];
+                    for (k, (di, dj)) in [(0, 0), (1, 0), (1, 1), (0, 1)].into_iter().enumerate() {
+                        let mut p = [0; 3];
+                        p[a] = side;
+                        p[b] = i + di;
+                        p[c] = j + dj;
+                        q[k] = *ids.entry(p).or_insert_with(|| {
+                            let x = p.map(|t| t as f64 / n as f64 - 0.5);
+                            let r = (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]).sqrt();
+                            pos.push([x[0] / r, x[1] / r, x[2] / r]);
+                            (pos.len() - 1) as u32
+                        });
+                    }
+                    tris.push([q[0], q[1], q[2]]);
+                    tris.push([q[0], q[2], q[3]]);
+                }
+            }
+        }
+    }
+    let mut corners = [0usize; 8];
+    for (k, c) in corners.iter_mut().enumerate() {
+        let p = [(k & 1) * n, ((k >> 1) & 1) * n, ((k >> 2) & 1) * n];
+        *c = ids[&p] as usize;
+    }
+    let mesh = stokes_complex::SurfaceMesh::from_triangles(pos.len(), &tris)?;
+    Ok((stokes_complex::Embedded::new(mesh, pos)?, corners))
 }
