@@ -1,0 +1,410 @@
+//! `stokes crossfield`: n-direction and cross fields on triangle meshes — the smoothest field
+//! (singularities placed automatically) or prescribed singularities by the flat-metric method
+//! (seed 000) or a trivial connection — with PLY, OBJ-line and PNG output.
+
+use clap::{Args, ValueEnum};
+use serde_json::json;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+use stokes_complex::io::{Attribute, IoError, MeshData, read_mesh, write_atomic, write_mesh};
+use stokes_complex::{CellComplex, Embedded, FaceList, SurfaceMesh};
+use stokes_fields::connection::Connection;
+use stokes_fields::crossfield::{flat_metric_cross_field, trivial_connection_any_genus};
+use stokes_fields::direction::{DirectionField, SmoothestOptions, smoothest_field};
+use stokes_fields::index::Singularity;
+
+/// How prescribed singularities are realised.
+#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
+pub enum MethodArg {
+    /// Ricci flow to cones λπ/2, transport in the flat metric, harmonic correction of the
+    /// generator holonomy (seed 000; cross fields, n = 4, λ ≤ 3).
+    FlatMetric,
+    /// The least-norm trivial connection (Crane, Desbrun, Schröder 2010; any n).
+    TrivialConnection,
+}
+
+/// Arguments of `stokes crossfield`.
+#[derive(Args, Debug)]
+pub struct CrossfieldArgs {
+    /// A closed orientable triangle mesh (.obj, .ply, .off, .mesh). Without it: the built-in
+    /// cube sphere of `stokes ricci` (a cube with 12 × 12 squares per side projected to the
+    /// unit sphere).
+    #[arg(long, value_name = "FILE")]
+    mesh: Option<PathBuf>,
+    /// Prescribed singularities as VERTEX:k pairs, k the index in 1/n turns (quarter turns
+    /// for a cross field), summing to n·χ, e.g. "0:1,17:-1".
+    #[arg(long, alias = "cones", value_name = "VERTEX:k,...")]
+    singularities: Option<String>,
+    /// The smoothest field (Knöppel et al. 2013), singularities placed automatically (the
+    /// default without --singularities).
+    #[arg(long)]
+    smoothest: bool,
+    /// The symmetry order n (1 vectors, 2 lines, 4 crosses).
+    #[arg(long, default_value_t = 4)]
+    n: u32,
+    /// How prescribed singularities are realised (default flat-metric).
+    #[arg(long, value_enum, default_value = "flat-metric")]
+    method: MethodArg,
+    /// The field as a PLY (binary) with per-face properties `field_x`, `field_y`, `field_z`
+    /// (the unit vector of the first of the n directions, in the face's plane) and
+    /// `field_angle` (its angle in radians from the face's first edge, counter-clockwise about
+    /// the face normal), and the per-vertex property `singularity_index` (in 1/n turns).
+    /// Without --out and --png: crossfield.ply.
+    #[arg(long, value_name = "FILE.ply")]
+    out: Option<PathBuf>,
+    /// Short line segments, one OBJ `l` per direction arm from each face's centroid.
+    #[arg(long, value_name = "FILE.obj")]
+    lines: Option<PathBuf>,
+    /// A picture: the arms of the field as dark strokes, the faces around each singular
+    /// vertex coloured by its index (red positive, blue negative, darker for larger |k|).
+    #[arg(long, value_name = "FILE.png")]
+    png: Option<PathBuf>,
+    /// Print one JSON object on stdout instead of text.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Parses "V:k,V:k".
+fn parse_singularities(s: &str) -> crate::CliResult<Vec<Singularity>> {
+    let mut out = Vec::new();
+    for (i, item) in s
+        .split(',')
+        .map(str::trim)
+        .filter(|t| !t.is_empty())
+        .enumerate()
+    {
+        let Some((v, k)) = item.split_once(':') else {
+            return Err(format!(
+                "--singularities: item {} '{item}' is not VERTEX:INDEX",
+                i + 1
+            )
+            .into());
+        };
+        let vertex: usize = v.trim().parse().map_err(|_| {
+            format!(
+                "--singularities: item {} '{item}': bad vertex id '{v}'",
+                i + 1
+            )
+        })?;
+        let index: i32 = k.trim().parse().map_err(|_| {
+            format!(
+                "--singularities: item {} '{item}': the index '{k}' is not an integer (1/n turns)",
+                i + 1
+            )
+        })?;
+        out.push(Singularity { vertex, index });
+    }
+    if out.is_empty() {
+        return Err("--singularities: no VERTEX:INDEX pair given".into());
+    }
+    Ok(out)
+}
+
+fn io_err(source: std::io::Error) -> IoError {
+    IoError::Io {
+        path: PathBuf::new(),
+        source,
+    }
+}
+
+fn centroid(m: &Embedded<SurfaceMesh>, f: usize) -> [f64; 3] {
+    let p = m.positions();
+    let mut c = [0.0; 3];
+    let vs = m.face_vertices(f);
+    for &v in vs {
+        for k in 0..3 {
+            c[k] += p[v as usize][k] / vs.len() as f64;
+        }
+    }
+    c
+}
+
+/// The arm length drawn: a third of the square root of the face area.
+fn arm_length(conn: &Connection<'_>, f: usize) -> f64 {
+    conn.face_area(f).sqrt() / 3.0
+}
+
+fn write_lines(
+    path: &Path,
+    m: &Embedded<SurfaceMesh>,
+    conn: &Connection<'_>,
+    field: &DirectionField,
+) -> crate::CliResult<()> {
+    let arms: Vec<Vec<[f64; 3]>> = (0..field.n)
+        .map(|j| field.vectors(conn, m.positions(), j))
+        .collect::<Result<_, _>>()?;
+    write_atomic(path, |w| {
+        writeln!(
+            w,
+            "# stokes crossfield: {}-direction field, one segment per arm from each face centroid",
+            field.n
+        )
+        .map_err(io_err)?;
+        let mut k = 1usize;
+        for f in 0..m.num_faces() {
+            let c = centroid(m, f);
+            let l = arm_length(conn, f);
+            for arm in &arms {
+                let d = arm[f];
+                writeln!(w, "v {} {} {}", c[0], c[1], c[2]).map_err(io_err)?;
+                writeln!(
+                    w,
+                    "v {} {} {}",
+                    c[0] + l * d[0],
+                    c[1] + l * d[1],
+                    c[2] + l * d[2]
+                )
+                .map_err(io_err)?;
+                writeln!(w, "l {} {}", k, k + 1).map_err(io_err)?;
+                k += 2;
+            }
+        }
+        Ok(())
+    })?;
+    Ok(())
+}
+
+fn write_png(
+    path: &Path,
+    m: &Embedded<SurfaceMesh>,
+    conn: &Connection<'_>,
+    field: &DirectionField,
+    indices: &[i32],
+) -> crate::CliResult<()> {
+    let mut positions = m.positions().to_vec();
+    let mut faces = FaceList::new();
+    let mut colors = Vec::new();
+    let kmax = indices
+        .iter()
+        .map(|k| k.unsigned_abs())
+        .max()
+        .unwrap_or(1)
+        .max(1) as f64;
+    for f in 0..m.num_faces() {
+        faces.push(m.face_vertices(f));
+        let mut c = [0.85, 0.85, 0.82];
+        for &v in m.face_vertices(f) {
+            let k = indices[v as usize];
+            if k != 0 {
+                let t = 0.4 + 0.6 * (k.unsigned_abs() as f64 / kmax);
+                c = if k > 0 {
+                    [1.0, 1.0 - 0.8 * t, 1.0 - 0.8 * t]
+                } else {
+                    [1.0 - 0.8 * t, 1.0 - 0.8 * t, 1.0]
+                };
+            }
+        }
+        colors.push(c);
+    }
+    // each arm as a thin triangle lifted slightly off the face
+    for j in 0..field.n {
+        let arm = field.vectors(conn, m.positions(), j)?;
+        for f in 0..m.num_faces() {
+            let c = centroid(m, f);
+            let l = arm_length(conn, f) * 1.4;
+            let d = arm[f];
+            // the in-plane perpendicular of the arm: the direction a quarter turn further
+            let q = conn.face_vector(
+                m.positions(),
+                f,
+                field.angles[f]
+                    + std::f64::consts::TAU * j as f64 / field.n as f64
+                    + std::f64::consts::FRAC_PI_2,
+            )?;
+            let lift = {
+                let vs = m.face_vertices(f);
+                let p = m.positions();
+                let a = p[vs[0] as usize];
+                let b = p[vs[1] as usize];
+                let cc = p[vs[2] as usize];
+                let u = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+                let v = [cc[0] - a[0], cc[1] - a[1], cc[2] - a[2]];
+                let n = [
+                    u[1] * v[2] - u[2] * v[1],
+                    u[2] * v[0] - u[0] * v[2],
+                    u[0] * v[1] - u[1] * v[0],
+                ];
+                let nn = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt().max(1e-300);
+                let s = 0.05 * l / nn;
+                [n[0] * s, n[1] * s, n[2] * s]
+            };
+            let w = 0.12 * l;
+            let base = positions.len() as u32;
+            positions.push([
+                c[0] + lift[0] - w * q[0],
+                c[1] + lift[1] - w * q[1],
+                c[2] + lift[2] - w * q[2],
+            ]);
+            positions.push([
+                c[0] + lift[0] + w * q[0],
+                c[1] + lift[1] + w * q[1],
+                c[2] + lift[2] + w * q[2],
+            ]);
+            positions.push([
+                c[0] + lift[0] + l * d[0],
+                c[1] + lift[1] + l * d[1],
+                c[2] + lift[2] + l * d[2],
+            ]);
+            faces.push(&[base, base + 1, base + 2]);
+            colors.push([0.1, 0.1, 0.1]);
+        }
+    }
+    let data = MeshData::new(positions, faces);
+    let style = crate::render::Style {
+        edges: false,
+        ..Default::default()
+    };
+    let img = crate::render::render(&data, Some(&colors), &style);
+    stokes_complex::raster::write_image(path, &img, 8)?;
+    Ok(())
+}
+
+/// Runs the command.
+pub fn run(a: &CrossfieldArgs) -> crate::CliResult<()> {
+    if a.n == 0 {
+        return Err("--n must be at least 1".into());
+    }
+    if a.smoothest && a.singularities.is_some() {
+        return Err("--smoothest and --singularities exclude each other".into());
+    }
+    let prescribed = a
+        .singularities
+        .as_deref()
+        .map(parse_singularities)
+        .transpose()?;
+    if prescribed.is_some() && a.method == MethodArg::FlatMetric && a.n != 4 {
+        return Err(format!(
+            "--method flat-metric builds cross fields (n = 4); use --method trivial-connection for n = {}",
+            a.n
+        )
+        .into());
+    }
+    let (surface, name) = match &a.mesh {
+        Some(p) => (read_mesh(p)?.to_surface()?, p.display().to_string()),
+        None => (
+            crate::builtin::cube_sphere(12)?.0,
+            "built-in cube sphere".to_string(),
+        ),
+    };
+    let conn = Connection::from_embedding(&surface)?;
+    let mesh = surface.complex();
+    let chi = mesh.euler_characteristic();
+    let start = Instant::now();
+    let (field, method, extra) = match &prescribed {
+        None => {
+            let s = smoothest_field(
+                &conn,
+                &SmoothestOptions {
+                    n: a.n,
+                    ..Default::default()
+                },
+            )?;
+            (
+                s.field,
+                "smoothest",
+                json!({"eigenvalue": s.eigenvalue, "iterations": s.iterations, "residual": s.residual}),
+            )
+        }
+        Some(sing) => match a.method {
+            MethodArg::FlatMetric => {
+                let cf = flat_metric_cross_field(&conn, sing, &Default::default())?;
+                (
+                    cf.field,
+                    "flat-metric",
+                    json!({
+                        "ricci_iterations": cf.ricci_iterations,
+                        "curvature_error": cf.curvature_error,
+                        "generator_holonomy": cf.generator_holonomy,
+                        "max_misfit": cf.max_misfit,
+                    }),
+                )
+            }
+            MethodArg::TrivialConnection => {
+                let tc = trivial_connection_any_genus(&conn, sing, a.n)?;
+                let max_adj = tc.adjustment.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+                (
+                    tc.field,
+                    "trivial-connection",
+                    json!({"max_adjustment": max_adj}),
+                )
+            }
+        },
+    };
+    let seconds = start.elapsed().as_secs_f64();
+    let indices = field.indices(&conn)?;
+    let singular: Vec<Singularity> = field.singularities(&conn)?;
+    let out = match (&a.out, &a.png) {
+        (Some(o), _) => Some(o.clone()),
+        (None, Some(_)) => None,
+        (None, None) => Some(PathBuf::from("crossfield.ply")),
+    };
+    let mut wrote = Vec::new();
+    if let Some(o) = &out {
+        let mut data = MeshData::from_surface(&surface);
+        let v = field.vectors(&conn, surface.positions(), 0)?;
+        data.face_attributes = vec![
+            Attribute::new("field_x", v.iter().map(|x| x[0]).collect()),
+            Attribute::new("field_y", v.iter().map(|x| x[1]).collect()),
+            Attribute::new("field_z", v.iter().map(|x| x[2]).collect()),
+            Attribute::new("field_angle", field.angles.clone()),
+        ];
+        data.vertex_attributes = vec![Attribute::new(
+            "singularity_index",
+            indices.iter().map(|&k| k as f64).collect(),
+        )];
+        write_mesh(o, &data)?;
+        wrote.push(o.display().to_string());
+    }
+    if let Some(l) = &a.lines {
+        write_lines(l, &surface, &conn, &field)?;
+        wrote.push(l.display().to_string());
+    }
+    if let Some(p) = &a.png {
+        write_png(p, &surface, &conn, &field, &indices)?;
+        wrote.push(p.display().to_string());
+    }
+    let list: Vec<_> = singular
+        .iter()
+        .map(|s| json!({"vertex": s.vertex, "index": s.index}))
+        .collect();
+    if a.json {
+        println!(
+            "{}",
+            json!({
+                "input": name,
+                "method": method,
+                "n": a.n,
+                "vertices": mesh.num_vertices(),
+                "faces": mesh.num_faces(),
+                "euler_characteristic": chi,
+                "singularities": list,
+                "index_sum": singular.iter().map(|s| s.index as i64).sum::<i64>(),
+                "details": extra,
+                "seconds": seconds,
+                "wrote": wrote,
+            })
+        );
+    } else {
+        println!(
+            "{name}: {} vertices, {} faces, χ = {chi}; {method} {}-direction field in {:.3} s",
+            mesh.num_vertices(),
+            mesh.num_faces(),
+            a.n,
+            seconds
+        );
+        let shown: Vec<String> = singular
+            .iter()
+            .map(|s| format!("{}:{}", s.vertex, s.index))
+            .collect();
+        println!(
+            "singularities (vertex:index in 1/{} turns, sum {} = nχ): {}",
+            a.n,
+            singular.iter().map(|s| s.index as i64).sum::<i64>(),
+            shown.join(",")
+        );
+        for w in &wrote {
+            eprintln!("wrote {w}");
+        }
+    }
+    Ok(())
+}
