@@ -20,8 +20,20 @@
 
 #![warn(missing_docs)]
 
+pub mod cohomology;
+pub mod cut;
+pub mod cycles;
+pub mod harmonic;
+pub mod hodge;
+pub mod holomorphic;
 mod snf;
 
+pub use cut::{CutGraph, CutMesh, cut_graph, cut_graph_through, cut_mesh};
+pub use cycles::{
+    EdgePath, TreeCotree, cycle_coordinates, dual_cocycle, fundamental_group_generators,
+    homologous, homology_generators, intersection_matrix, optimal_homology_basis,
+    shortest_homology_basis, shortest_loops_at, shortest_tree_cotree, tree_cotree, tree_cotree_at,
+};
 pub use snf::{SmithForm, smith_form};
 use stokes_complex::{CellComplex, ComplexError, Incidence};
 
@@ -37,6 +49,117 @@ pub enum TopologyError {
     /// The complex did not provide a boundary operator it claims to have.
     #[error(transparent)]
     Complex(#[from] ComplexError),
+    /// A DEC operator or solve failed (a degenerate Hodge star, a matrix that is not positive
+    /// definite, a form of the wrong length).
+    #[error(transparent)]
+    Dec(#[from] stokes_dec::DecError),
+    /// A Hodge-theoretic computation cannot be done on this input; the message names the
+    /// offending element or property.
+    #[error("{what}: {reason}")]
+    Hodge {
+        /// The computation asked for.
+        what: &'static str,
+        /// Why it cannot be done.
+        reason: String,
+    },
+    /// A small dense matrix (a period or wedge matrix) is singular.
+    #[error("the {what} matrix ({n}×{n}) is singular (pivot {pivot} is {value:e})")]
+    SingularMatrix {
+        /// Which matrix.
+        what: &'static str,
+        /// Its size.
+        n: usize,
+        /// The column where elimination found no usable pivot.
+        pivot: usize,
+        /// The largest candidate pivot there.
+        value: f64,
+    },
+    /// An edge path names an edge that does not exist or does not join its vertices.
+    #[error("edge path step {step}: {reason}")]
+    BadPath {
+        /// The position in the path.
+        step: usize,
+        /// What is wrong.
+        reason: String,
+    },
+    /// An edge path (loop `path` of a list) is not a walk on the mesh, or not closed where a
+    /// loop is needed.
+    #[error("edge path {path}, step {step}: {reason}")]
+    InvalidPath {
+        /// The index of the path in the list given (0 for a single path).
+        path: usize,
+        /// The position of the offending step in the path.
+        step: usize,
+        /// What is wrong.
+        reason: &'static str,
+    },
+    /// A vertex index beyond the vertex count.
+    #[error("vertex {vertex} does not exist (the mesh has {num_vertices} vertices)")]
+    VertexOutOfRange {
+        /// The vertex asked for.
+        vertex: usize,
+        /// The number of vertices.
+        num_vertices: usize,
+    },
+    /// A vertex that no face uses, where a vertex of the surface is needed.
+    #[error("vertex {vertex} is used by no face")]
+    UnreferencedVertex {
+        /// The vertex.
+        vertex: usize,
+    },
+    /// An edge index beyond the edge count.
+    #[error("edge {edge} does not exist (the mesh has {num_edges} edges)")]
+    EdgeOutOfRange {
+        /// The edge asked for.
+        edge: usize,
+        /// The number of edges.
+        num_edges: usize,
+    },
+    /// A primal tree edge was given where a non-tree edge (closing a loop) is needed.
+    #[error("edge {edge} is in the spanning tree and closes no loop")]
+    TreeEdge {
+        /// The edge.
+        edge: usize,
+    },
+    /// A per-cell array of the wrong length.
+    #[error("{what}: expected {expected} entries, got {got}")]
+    LengthMismatch {
+        /// What the array holds.
+        what: &'static str,
+        /// The expected length.
+        expected: usize,
+        /// The length given.
+        got: usize,
+    },
+    /// An edge length that is negative, NaN or infinite.
+    #[error("edge {edge} has an invalid length {length} (lengths must be finite and ≥ 0)")]
+    InvalidLength {
+        /// The edge.
+        edge: usize,
+        /// Its length.
+        length: f64,
+    },
+    /// Intersection numbers need an oriented surface.
+    #[error("the surface is not orientable: intersection numbers need an orientation")]
+    NonOrientable,
+    /// A loop runs along the boundary with the boundary on both of its sides, so it cannot
+    /// be pushed off into the interior.
+    #[error("loop {path} touches the boundary on both sides and cannot be pushed off itself")]
+    LoopOnBoundary {
+        /// The index of the loop.
+        path: usize,
+    },
+    /// A 1-chain that should be a cycle has a non-zero boundary.
+    #[error("the {what} is not a cycle: its boundary is non-zero at vertex {vertex}")]
+    NotACycle {
+        /// Which chain.
+        what: &'static str,
+        /// A vertex where ∂₁ of the chain does not vanish.
+        vertex: usize,
+    },
+    /// The loops given as a basis of H₁ do not have a unimodular intersection matrix.
+    #[error("the loops are not a basis of H₁: their intersection matrix is not unimodular")]
+    NotABasis,
 }
 
 /// The integral homology groups Hₖ(C; Z) ≅ Z^{bₖ} ⊕ Z/t₁ ⊕ … ⊕ Z/tₘ of a complex, for

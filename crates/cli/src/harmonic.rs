@@ -1,0 +1,386 @@
+//! `stokes harmonic`: a basis of harmonic 1-forms of a surface, the Hodge decomposition of a
+//! given 1-form, and the period matrix.
+
+use crate::input::{Input, InputArgs};
+use clap::Args;
+use serde_json::{Value, json};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+use stokes_complex::io::{Attribute, IoError, MeshData};
+use stokes_complex::{CellComplex, Embedded, SurfaceMesh};
+use stokes_dec::{Barycentric, Calculus, D1, Dim2, Form, Primal};
+use stokes_topology::cohomology::CohomologyBasis;
+use stokes_topology::harmonic::{
+    HarmonicBasis, harmonic_basis_from_cohomology, random_harmonic_basis,
+};
+use stokes_topology::hodge::HodgeSolver;
+use stokes_topology::holomorphic::{holomorphic_basis, riemann_period_matrix};
+
+/// Arguments of `stokes harmonic`.
+#[derive(Args, Debug)]
+pub struct HarmonicArgs {
+    #[command(flatten)]
+    input: InputArgs,
+    /// Write the basis as a PLY mesh with per-face vectors h0_x h0_y h0_z h1_x … (the Whitney
+    /// sharp of each form at the face barycentre), and the per-edge values in FILE.edges.txt
+    /// (one line per edge: edge id, its two vertex ids, the value of every form).
+    #[arg(long, value_name = "FILE.ply")]
+    out: Option<PathBuf>,
+    /// Hodge-decompose this 1-form (a text file with one value per edge, in edge order,
+    /// separated by white space; `#` starts a comment) and report the norms of its parts.
+    #[arg(long, value_name = "FORM_FILE")]
+    hodge: Option<PathBuf>,
+    /// Compute the conjugate forms and the period matrix τ = A⁻¹B (closed orientable
+    /// surfaces).
+    #[arg(long)]
+    holomorphic: bool,
+    /// Use the random-form algorithm (harmonic parts of random 1-forms, Gram–Schmidt) even
+    /// on a closed orientable surface, where the default is the cohomology by slicing.
+    #[arg(long)]
+    random: bool,
+    /// Seed of the random forms.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Print one JSON object on stdout.
+    #[arg(long)]
+    json: bool,
+    /// Draw the surface coloured by |h₀| (the length of the sharp of the first form per face).
+    #[arg(long, value_name = "FILE.png")]
+    png: Option<PathBuf>,
+}
+
+type Calc<'a> = Calculus<&'a Embedded<SurfaceMesh>, Dim2>;
+
+/// What was computed, with the dual that worked.
+struct Basis<'a> {
+    calc: Calc<'a>,
+    star: &'static str,
+    method: &'static str,
+    basis: HarmonicBasis,
+    cohomology: Option<CohomologyBasis>,
+}
+
+/// The basis with the circumcentric dual, or with the barycentric one (positive ⋆₁) when the
+/// circumcentric systems cannot be solved.
+fn compute<'a>(
+    surface: &'a Embedded<SurfaceMesh>,
+    b1: usize,
+    random: bool,
+    seed: u64,
+) -> crate::CliResult<Basis<'a>> {
+    let closed = surface.boundary_facets().is_empty() && surface.complex().is_orientable();
+    let mut first_err = None;
+    for star in ["circumcentric", "barycentric"] {
+        let calc = if star == "circumcentric" {
+            Calculus::new(surface)?
+        } else {
+            Calculus::with_dual(surface, Barycentric)?
+        };
+        let r = if closed && !random {
+            harmonic_basis_from_cohomology(&calc, surface.complex())
+                .map(|(c, b)| (b, Some(c), "cohomology"))
+        } else {
+            random_harmonic_basis(&calc, b1, seed).map(|b| (b, None, "random"))
+        };
+        match r {
+            Ok((basis, cohomology, method)) => {
+                if let Some(e) = &first_err {
+                    eprintln!("circumcentric dual failed ({e}); used the barycentric dual");
+                }
+                return Ok(Basis {
+                    calc,
+                    star,
+                    method,
+                    basis,
+                    cohomology,
+                });
+            }
+            Err(e) if first_err.is_none() => first_err = Some(e.to_string()),
+            Err(e) => return Err(e.into()),
+        }
+    }
+    Err("no dual structure worked".into())
+}
+
+/// Reads a 1-form: `n` numbers separated by white space, `#` comments.
+fn read_form(path: &Path, n: usize) -> crate::CliResult<Vec<f64>> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut v = Vec::with_capacity(n);
+    for (line_no, line) in text.lines().enumerate() {
+        let line = line.split('#').next().unwrap_or("");
+        for tok in line.split_whitespace() {
+            let x: f64 = tok.parse().map_err(|_| {
+                format!(
+                    "{}:{}: '{tok}' is not a number",
+                    path.display(),
+                    line_no + 1
+                )
+            })?;
+            if !x.is_finite() {
+                return Err(
+                    format!("{}:{}: '{tok}' is not finite", path.display(), line_no + 1).into(),
+                );
+            }
+            v.push(x);
+        }
+    }
+    if v.len() != n {
+        return Err(format!(
+            "{}: the mesh has {n} edges, the file holds {} values",
+            path.display(),
+            v.len()
+        )
+        .into());
+    }
+    Ok(v)
+}
+
+/// The Hodge decomposition report of the form in `path`.
+fn hodge_report(surface: &Embedded<SurfaceMesh>, path: &Path) -> crate::CliResult<Value> {
+    let values = read_form(path, surface.num_cells(1))?;
+    let mut first_err = None;
+    for star in ["circumcentric", "barycentric"] {
+        let calc: Calc = if star == "circumcentric" {
+            Calculus::new(surface)?
+        } else {
+            Calculus::with_dual(surface, Barycentric)?
+        };
+        let solver = match HodgeSolver::new(&calc) {
+            Ok(s) => s,
+            Err(e) => {
+                first_err.get_or_insert(e.to_string());
+                continue;
+            }
+        };
+        let w = calc.form::<D1, Primal>(values)?;
+        let h = solver.decompose(&w)?;
+        let norm = |f: &Form<D1, Primal>| -> crate::CliResult<f64> {
+            Ok(calc.inner(f, f)?.max(0.0).sqrt())
+        };
+        let (nw, ne, nc, nh) = (
+            norm(&w)?,
+            norm(&h.exact)?,
+            norm(&h.coexact)?,
+            norm(&h.harmonic)?,
+        );
+        let ortho = [
+            calc.inner(&h.exact, &h.coexact)?,
+            calc.inner(&h.exact, &h.harmonic)?,
+            calc.inner(&h.coexact, &h.harmonic)?,
+        ]
+        .iter()
+        .fold(0.0f64, |m, x| m.max(x.abs()))
+            / (nw * nw).max(f64::MIN_POSITIVE);
+        if let Some(e) = first_err {
+            eprintln!("circumcentric dual failed ({e}); used the barycentric dual");
+        }
+        return Ok(json!({
+            "file": path.display().to_string(),
+            "star": star,
+            "norm": nw,
+            "exact_norm": ne,
+            "coexact_norm": nc,
+            "harmonic_norm": nh,
+            "orthogonality": ortho,
+        }));
+    }
+    Err(format!(
+        "the Hodge decomposition failed with both duals: {}",
+        first_err.unwrap_or_default()
+    )
+    .into())
+}
+
+/// Writes the per-edge values: `edge a b value…` per line.
+fn write_edges(
+    w: &mut dyn Write,
+    mesh: &SurfaceMesh,
+    forms: &[Form<D1, Primal>],
+) -> Result<(), IoError> {
+    let err = |source| IoError::Io {
+        path: PathBuf::new(),
+        source,
+    };
+    writeln!(
+        w,
+        "# stokes harmonic: edge id, vertex ids (oriented low -> high), then the value of each of the {} forms",
+        forms.len()
+    )
+    .map_err(err)?;
+    for e in 0..mesh.num_edges() {
+        let [a, b] = mesh.edge_vertices(e);
+        let mut line = format!("{e} {a} {b}");
+        for f in forms {
+            line.push_str(&format!(" {:?}", f.values()[e]));
+        }
+        writeln!(w, "{line}").map_err(err)?;
+    }
+    Ok(())
+}
+
+/// The sidecar path FILE.edges.txt of FILE.ply.
+fn edges_path(out: &Path) -> PathBuf {
+    let mut s = out.as_os_str().to_os_string();
+    s.push(".edges.txt");
+    PathBuf::from(s)
+}
+
+/// Runs the command.
+pub fn run(a: &HarmonicArgs) -> crate::CliResult<()> {
+    let mut input = a.input.clone();
+    if input.mesh.is_none()
+        && input.image.is_none()
+        && input.volume.is_none()
+        && input.builtin.is_none()
+    {
+        input.builtin = Some("genus2".into());
+    }
+    let (mesh, name) =
+        match input.load()? {
+            Input::Mesh(m, name) if m.tets.is_empty() => (m, name),
+            _ => return Err(
+                "stokes harmonic needs a surface mesh (a triangle mesh file or a built-in surface)"
+                    .into(),
+            ),
+        };
+    let surface = mesh.to_surface()?;
+    let closed = surface.boundary_facets().is_empty() && surface.complex().is_orientable();
+    if a.holomorphic && (!closed || a.random) {
+        return Err("--holomorphic needs a closed orientable surface (and no --random)".into());
+    }
+    let start = Instant::now();
+    let b1 = stokes_topology::homology(&surface)?.betti[1];
+    let computed = compute(&surface, b1, a.random, a.seed)?;
+    let forms = &computed.basis.forms;
+    let mut report = serde_json::Map::new();
+    report.insert("input".into(), json!(name));
+    report.insert("count".into(), json!(forms.len()));
+    report.insert("betti1".into(), json!(b1));
+    report.insert("method".into(), json!(computed.method));
+    report.insert("star".into(), json!(computed.star));
+    report.insert(
+        "closed_residual".into(),
+        json!(computed.basis.closed_residual),
+    );
+    report.insert(
+        "coclosed_residual".into(),
+        json!(computed.basis.coclosed_residual),
+    );
+    if a.holomorphic {
+        let Some(coh) = &computed.cohomology else {
+            return Err("--holomorphic needs a closed orientable surface (and no --random)".into());
+        };
+        if forms.is_empty() {
+            return Err("--holomorphic: the surface has genus 0, there is no period matrix".into());
+        }
+        let holo = holomorphic_basis(&computed.calc, forms)?;
+        let tau = riemann_period_matrix(&coh.loops, &coh.periods, forms, &holo)?;
+        report.insert(
+            "period_matrix".into(),
+            json!({"re": tau.re, "im": tau.im,
+                   "symmetry_error": tau.symmetry_error(),
+                   "imaginary_eigenvalues": tau.imaginary_eigenvalues(),
+                   "double_conjugation_error": holo.double_conjugation_error()}),
+        );
+    }
+    if let Some(p) = &a.hodge {
+        report.insert("hodge".into(), hodge_report(&surface, p)?);
+    }
+    let need_sharp = a.out.is_some() || a.png.is_some();
+    let sharps: Vec<Vec<[f64; 3]>> = if need_sharp {
+        forms
+            .iter()
+            .map(|f| computed.calc.whitney_sharp(f))
+            .collect::<Result<_, _>>()?
+    } else {
+        Vec::new()
+    };
+    if let Some(out) = &a.out {
+        let mut m = MeshData::new(mesh.positions.clone(), mesh.faces.clone());
+        for (i, s) in sharps.iter().enumerate() {
+            for (k, axis) in ["x", "y", "z"].iter().enumerate() {
+                m.face_attributes.push(Attribute::new(
+                    format!("h{i}_{axis}"),
+                    s.iter().map(|v| v[k]).collect(),
+                ));
+            }
+        }
+        stokes_complex::io::write_mesh(out, &m)?;
+        let ep = edges_path(out);
+        stokes_complex::io::write_atomic(&ep, |w| write_edges(w, surface.complex(), forms))?;
+        eprintln!("wrote {} and {}", out.display(), ep.display());
+    }
+    if let Some(png) = &a.png {
+        let mags: Vec<f64> = match sharps.first() {
+            Some(s) => s
+                .iter()
+                .map(|v| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt())
+                .collect(),
+            None => vec![0.0; surface.num_cells(2)],
+        };
+        let hi = mags.iter().copied().fold(0.0f64, f64::max);
+        let colors: Vec<[f64; 3]> = mags
+            .iter()
+            .map(|&m| crate::render::viridis(if hi > 0.0 { m / hi } else { 0.0 }))
+            .collect();
+        let style = crate::render::Style {
+            edges: mesh.faces.len() <= 5000,
+            ..Default::default()
+        };
+        let img = crate::render::render(&mesh, Some(&colors), &style);
+        stokes_complex::raster::write_image(png, &img, 8)?;
+        eprintln!("wrote {}", png.display());
+    }
+    let seconds = start.elapsed().as_secs_f64();
+    report.insert("seconds".into(), json!(seconds));
+    if a.json {
+        println!("{}", Value::Object(report));
+        return Ok(());
+    }
+    println!("input: {name}");
+    println!(
+        "harmonic 1-forms: {} (b1 = {b1}), by {}, {} dual",
+        forms.len(),
+        computed.method,
+        computed.star
+    );
+    println!(
+        "residuals: closed {:.2e}, coclosed {:.2e}",
+        computed.basis.closed_residual, computed.basis.coclosed_residual
+    );
+    if let Some(Value::Object(t)) = report.get("period_matrix") {
+        println!("period matrix tau = A^-1 B:");
+        if let (Some(Value::Array(re)), Some(Value::Array(im))) = (t.get("re"), t.get("im")) {
+            for (r, i) in re.iter().zip(im) {
+                let (Value::Array(r), Value::Array(i)) = (r, i) else {
+                    continue;
+                };
+                let row: Vec<String> = r
+                    .iter()
+                    .zip(i)
+                    .map(|(x, y)| {
+                        format!(
+                            "{:+.5} {:+.5}i",
+                            x.as_f64().unwrap_or(f64::NAN),
+                            y.as_f64().unwrap_or(f64::NAN)
+                        )
+                    })
+                    .collect();
+                println!("  {}", row.join("   "));
+            }
+        }
+    }
+    if let Some(h) = report.get("hodge") {
+        println!(
+            "hodge: |w| {:.6e}; parts |exact| {:.6e}, |coexact| {:.6e}, |harmonic| {:.6e} ({} dual)",
+            h["norm"].as_f64().unwrap_or(f64::NAN),
+            h["exact_norm"].as_f64().unwrap_or(f64::NAN),
+            h["coexact_norm"].as_f64().unwrap_or(f64::NAN),
+            h["harmonic_norm"].as_f64().unwrap_or(f64::NAN),
+            h["star"].as_str().unwrap_or("?")
+        );
+    }
+    println!("seconds: {seconds:.3}");
+    Ok(())
+}
