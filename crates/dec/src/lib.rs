@@ -13,6 +13,9 @@
 //! Laplacian of a triangle mesh straight from an index list. [`Weighted`] is the power
 //! (orthogonal) dual of vertex weights; [`intrinsic`] flips a surface to its intrinsic
 //! Delaunay triangulation (optionally mollified) for robust Laplacians on bad meshes.
+//! The algebra: [`Calculus::wedge`] (Hirani's primal wedge, exact Leibniz rule),
+//! [`whitney`] forms (♯, ♭, Galerkin mass matrices), and [`Calculus::lie_derivative1`]
+//! with the interior products on embedded surfaces.
 //!
 //! ```
 //! use stokes_complex::{generators, CellComplex};
@@ -90,13 +93,13 @@ mod error;
 mod form;
 mod geometry;
 pub mod intrinsic;
-mod lie;
+pub mod lie;
 mod matrix;
 mod named;
 mod operator;
 pub mod solve;
 pub mod spectrum;
-mod wedge;
+pub mod wedge;
 mod weighted;
 pub mod whitney;
 
@@ -112,7 +115,7 @@ pub use form::{Dual0, Dual1, Dual2, Dual3, Form, Primal0, Primal1, Primal2, Prim
 pub use geometry::{Geometry, Intrinsic, LocalSimplex, local_simplex};
 pub use intrinsic::{IntrinsicLaplacian, IntrinsicTriangulation, intrinsic_delaunay_laplacian};
 pub use matrix::Matrix;
-pub use named::{CellIndex, NamedOperator, OPERATOR_NAMES};
+pub use named::{CellIndex, FORM_OPERATOR_NAMES, NamedOperator, OPERATOR_NAMES};
 pub use operator::{Operator, Space};
 pub use wedge::WedgeDegree;
 pub use weighted::{Weighted, weighted_circumcenter, weighted_reference};

@@ -63,6 +63,10 @@ pub const OPERATOR_NAMES: &[(&str, &str)] = &[
     ("divergence", "−δ₁"),
     ("curl", "⋆₂ d₁ (n ≥ 2)"),
     ("m01", "vertex-to-edge averaging ½|d₀|"),
+    (
+        "whitney-mass1",
+        "Whitney (Galerkin) 1-form mass matrix ∫ W_a · W_b, primal 1 → dual 1 (triangle surfaces)",
+    ),
 ];
 
 fn parse_degree(name: &str, prefix: &str, suffix: &str) -> Option<usize> {
@@ -150,9 +154,67 @@ impl<G: Geometry, N: Dimension> Calculus<G, N> {
                 out(Arc::new(m), dl(n - 2), p(1))
             }
             "m01" => out(self.m01_matrix()?, p(1), p(0)),
+            "whitney-mass1" => out(Arc::new(self.whitney_mass1_matrix()?), dl(n - 1), p(1)),
             _ => Err(unknown(
                 "unknown operator name (stokes operator --list shows them)".to_string(),
             )),
+        }
+    }
+}
+
+/// The operators that need a given primal form β (one value per cell of its degree), with a
+/// one-line description: see [`Calculus::operator_by_name_with_form`].
+pub const FORM_OPERATOR_NAMES: &[(&str, &str)] = &[
+    (
+        "wedge01",
+        "f ↦ f ∧ β for a primal 1-form β: diag(β) M01 (primal 0 → primal 1)",
+    ),
+    (
+        "wedge11",
+        "α ↦ α ∧ β for a primal 1-form β: Hirani's wedge on triangles (primal 1 → primal 2)",
+    ),
+];
+
+impl<G: Geometry, N: Dimension> Calculus<G, N> {
+    /// The operator called `name` that depends on a primal form β given by its values (see
+    /// [`FORM_OPERATOR_NAMES`]): `wedge01` (f ↦ f ∧ β, the matrix of
+    /// [`wedge_operator01`](Calculus::wedge_operator01)) and `wedge11` (α ↦ α ∧ β, the
+    /// matrix of [`wedge_operator11`](Calculus::wedge_operator11)), β a primal 1-form.
+    ///
+    /// # Errors
+    /// [`DecError::Unsupported`] for an unknown name or `wedge11` on a non-simplicial complex
+    /// or with n < 2; [`DecError::LengthMismatch`] if β has not one value per edge;
+    /// [`DecError::NonFinite`] naming the first non-finite value of β.
+    pub fn operator_by_name_with_form(
+        &self,
+        name: &str,
+        beta: &[f64],
+    ) -> Result<NamedOperator, DecError> {
+        let p = |degree| CellIndex {
+            degree,
+            dual: false,
+        };
+        if let Some(i) = beta.iter().position(|v| !v.is_finite()) {
+            return Err(DecError::NonFinite {
+                what: "the form β",
+                index: i,
+            });
+        }
+        let out = |matrix: Matrix, rows, cols| {
+            Ok(NamedOperator {
+                matrix: Arc::new(matrix),
+                rows,
+                cols,
+            })
+        };
+        match name {
+            "wedge01" => out(self.wedge_operator01_matrix(beta)?, p(1), p(0)),
+            "wedge11" if N::N >= 2 => out(self.wedge_operator11_matrix(beta)?, p(2), p(1)),
+            _ => Err(DecError::Unsupported {
+                operator: name.to_string(),
+                dual: self.dual_name().to_string(),
+                reason: "unknown operator name for a given form (wedge01, wedge11)".to_string(),
+            }),
         }
     }
 }
