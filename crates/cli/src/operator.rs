@@ -7,8 +7,8 @@ use std::io::Write;
 use std::path::PathBuf;
 use stokes_complex::{CellComplex, Embedded, PolygonComplex, SurfaceMesh};
 use stokes_dec::{
-    Barycentric, Calculus, CellIndex, Circumcentric, Dim2, Dim3, Dimension, Geometry,
-    IntrinsicTriangulation, MixedVoronoi, OPERATOR_NAMES, Weighted,
+    Barycentric, Calculus, CellIndex, Circumcentric, Dim2, Dim3, Dimension, FORM_OPERATOR_NAMES,
+    Geometry, IntrinsicTriangulation, MixedVoronoi, OPERATOR_NAMES, Weighted,
 };
 
 /// The dual structure to build stars from.
@@ -58,6 +58,10 @@ pub struct OperatorArgs {
     /// mollification, Sharp & Crane 2020; changes the metric).
     #[arg(long, value_name = "EPS")]
     mollify: Option<f64>,
+    /// For the operators that depend on a form β (wedge01, wedge11: α ↦ α ∧ β): a text file
+    /// of β's values, one per edge in edge order, separated by spaces or newlines.
+    #[arg(long, value_name = "FILE")]
+    form: Option<PathBuf>,
     /// The Matrix Market file to write.
     #[arg(long, value_name = "FILE.mtx", required_unless_present = "list")]
     out: Option<PathBuf>,
@@ -78,6 +82,9 @@ pub fn run(a: &OperatorArgs) -> crate::CliResult<()> {
     if a.list {
         for (name, what) in OPERATOR_NAMES {
             println!("{name:<18} {what}");
+        }
+        for (name, what) in FORM_OPERATOR_NAMES {
+            println!("{name:<18} {what} (needs --form FILE)");
         }
         println!(
             "(k is a degree digit: d0, star1, star1-inv, codiff2, hodge-laplacian1, dual-d0, ...)"
@@ -156,7 +163,7 @@ fn dispatch<G: Geometry, N: Dimension>(g: G, a: &OperatorArgs, op: &str) -> crat
                 .weights
                 .as_ref()
                 .ok_or("--dual weighted needs --weights FILE")?;
-            let w = read_weights(path)?;
+            let w = read_numbers(path, "weight")?;
             if w.len() != g.num_cells(0) {
                 return Err(format!(
                     "{}: {} weights for {} vertices",
@@ -175,10 +182,11 @@ fn dispatch<G: Geometry, N: Dimension>(g: G, a: &OperatorArgs, op: &str) -> crat
     write_operator(&calc, a, op, json!({}))
 }
 
-/// Reads one weight per vertex: numbers separated by whitespace, any number per line.
-fn read_weights(path: &std::path::Path) -> crate::CliResult<Vec<f64>> {
+/// Reads numbers separated by whitespace, any number per line (one weight per vertex, one
+/// form value per cell); errors name the file, the line and the token.
+fn read_numbers(path: &std::path::Path, what: &str) -> crate::CliResult<Vec<f64>> {
     let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("{}: cannot read the weights: {e}", path.display()))?;
+        .map_err(|e| format!("{}: cannot read the {what}s: {e}", path.display()))?;
     let mut w = Vec::new();
     for (line, content) in text.lines().enumerate() {
         for tok in content.split_whitespace() {
@@ -186,7 +194,7 @@ fn read_weights(path: &std::path::Path) -> crate::CliResult<Vec<f64>> {
                 Ok(x) if x.is_finite() => w.push(x),
                 Ok(_) => {
                     return Err(format!(
-                        "{} line {}: weight {tok} is not finite",
+                        "{} line {}: {what} {tok} is not finite",
                         path.display(),
                         line + 1
                     )
@@ -214,7 +222,27 @@ fn write_operator<G: Geometry, N: Dimension>(
     op: &str,
     extra: serde_json::Value,
 ) -> crate::CliResult<()> {
-    let named = calc.operator_by_name(op)?;
+    let is_form_op = FORM_OPERATOR_NAMES.iter().any(|(n, _)| *n == op);
+    let named = match (&a.form, is_form_op) {
+        (Some(path), true) => {
+            let beta = read_numbers(path, "form value")?;
+            let edges = calc.num_cells(1);
+            if beta.len() != edges {
+                return Err(format!(
+                    "{}: {} form values for {edges} edges",
+                    path.display(),
+                    beta.len()
+                )
+                .into());
+            }
+            calc.operator_by_name_with_form(op, &beta)?
+        }
+        (None, true) => return Err(format!("{op} is α ↦ α ∧ β: give β with --form FILE").into()),
+        (Some(_), false) => {
+            return Err(format!("--form applies to {}, not {op}", form_names()).into());
+        }
+        (None, false) => calc.operator_by_name(op)?,
+    };
     let out = a.out.as_ref().ok_or("--out is required")?;
     stokes_complex::io::write_atomic(out, |w| named.matrix.write_matrix_market(w))?;
     if let Some(path) = &a.cells {
@@ -253,6 +281,14 @@ fn write_operator<G: Geometry, N: Dimension>(
         );
     }
     Ok(())
+}
+
+fn form_names() -> String {
+    FORM_OPERATOR_NAMES
+        .iter()
+        .map(|(n, _)| *n)
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 fn describe(c: CellIndex) -> String {
