@@ -257,3 +257,234 @@ pub fn viridis(t: f64) -> [f64; 3] {
         a[2] + f * (b[2] - a[2]),
     ]
 }
+
+/// A mark drawn over a rendered mesh, in the mesh's own 3-D coordinates and seen through the
+/// same camera as the faces ([`render_marked`]).
+#[derive(Clone, Copy, Debug)]
+pub enum Mark {
+    /// The segment from `a` to `b`, `width` pixels wide (antialiased), hidden where the
+    /// surface lies in front of it.
+    Segment {
+        /// First end.
+        a: [f64; 3],
+        /// Second end.
+        b: [f64; 3],
+        /// RGB in [0, 1].
+        color: [f64; 3],
+        /// Width in pixels.
+        width: f64,
+    },
+    /// A filled disc of `radius` pixels with a dark outline, centred at the projection of
+    /// `at`; drawn on top of everything when `at` is visible, not at all when it is hidden.
+    Dot {
+        /// Centre.
+        at: [f64; 3],
+        /// Radius in pixels.
+        radius: f64,
+        /// RGB in [0, 1].
+        color: [f64; 3],
+    },
+}
+
+/// The camera of [`render`]: a three-quarter view of the bounding box (straight down the z
+/// axis for a flat mesh), at 3.2 bounding radii, the box filling 95 % of the shorter side.
+struct Camera {
+    eye: V3,
+    view_dir: V3,
+    right: V3,
+    up: V3,
+    focal: f64,
+    half: [f64; 2],
+    radius: f64,
+}
+
+impl Camera {
+    fn framing(mesh: &MeshData, w: usize, h: usize) -> Option<Camera> {
+        let p = &mesh.positions;
+        let mut lo = [f64::INFINITY; 3];
+        let mut hi = [f64::NEG_INFINITY; 3];
+        for &v in mesh.faces.indices() {
+            let q = *p.get(v as usize)?;
+            for a in 0..3 {
+                lo[a] = lo[a].min(q[a]);
+                hi[a] = hi[a].max(q[a]);
+            }
+        }
+        if !lo[0].is_finite() {
+            return None;
+        }
+        let center = [
+            0.5 * (lo[0] + hi[0]),
+            0.5 * (lo[1] + hi[1]),
+            0.5 * (lo[2] + hi[2]),
+        ];
+        let radius = (0.5 * dot(sub(hi, lo), sub(hi, lo)).sqrt()).max(1e-12);
+        let flat = hi[2] - lo[2] < 1e-9 * radius;
+        let view_dir = if flat {
+            [0.0, 0.0, 1.0]
+        } else {
+            unit([0.9, -1.4, 1.0])
+        };
+        let up0 = if flat {
+            [0.0, 1.0, 0.0]
+        } else {
+            [0.0, 0.0, 1.0]
+        };
+        let right = unit(cross(up0, view_dir));
+        let up = cross(view_dir, right);
+        let dist = 3.2 * radius;
+        let eye = [
+            center[0] + dist * view_dir[0],
+            center[1] + dist * view_dir[1],
+            center[2] + dist * view_dir[2],
+        ];
+        let focal = 0.5 * w.min(h) as f64 / (radius / dist * 0.95);
+        Some(Camera {
+            eye,
+            view_dir,
+            right,
+            up,
+            focal,
+            half: [0.5 * w as f64, 0.5 * h as f64],
+            radius,
+        })
+    }
+
+    /// Screen x, y (pixels, y down) and the depth along the view direction.
+    fn project(&self, q: V3) -> V3 {
+        let d = sub(q, self.eye);
+        let z = -dot(d, self.view_dir);
+        let s = self.focal / z.max(1e-12);
+        [
+            self.half[0] + s * dot(d, self.right),
+            self.half[1] - s * dot(d, self.up),
+            z,
+        ]
+    }
+}
+
+/// Renders `mesh` exactly as [`render`] does (same camera, shading and edges), then draws
+/// `marks` over it: segments with a depth test against the surface (a tolerance of 1 % of
+/// the bounding radius, so that curves lying on the surface stay visible), then dots on top.
+pub fn render_marked(
+    mesh: &MeshData,
+    face_colors: Option<&[[f64; 3]]>,
+    style: &Style,
+    marks: &[Mark],
+) -> Image {
+    let (w, h) = (style.width, style.height);
+    let mut rgb = vec![1.0f64; w * h * 3];
+    let mut depth = vec![f64::INFINITY; w * h];
+    let Some(cam) = Camera::framing(mesh, w, h) else {
+        return Image::new(w, h, 3, rgb).expect("valid size");
+    };
+    let p = &mesh.positions;
+    let light = unit([
+        0.3 * cam.right[0] + 0.5 * cam.up[0] + cam.view_dir[0],
+        0.3 * cam.right[1] + 0.5 * cam.up[1] + cam.view_dir[1],
+        0.3 * cam.right[2] + 0.5 * cam.up[2] + cam.view_dir[2],
+    ]);
+    let screen: Vec<V3> = p.iter().map(|&q| cam.project(q)).collect();
+    for (f, face) in mesh.faces.iter().enumerate() {
+        if face.len() < 3 {
+            continue;
+        }
+        let base = face_colors
+            .and_then(|c| c.get(f).copied())
+            .unwrap_or([0.35, 0.55, 0.85]);
+        let mut n = [0.0; 3];
+        for i in 0..face.len() {
+            let (a, b) = (p[face[i] as usize], p[face[(i + 1) % face.len()] as usize]);
+            n[0] += (a[1] - b[1]) * (a[2] + b[2]);
+            n[1] += (a[2] - b[2]) * (a[0] + b[0]);
+            n[2] += (a[0] - b[0]) * (a[1] + b[1]);
+        }
+        let shade = 0.3 + 0.7 * dot(unit(n), light).abs();
+        let color = base.map(|c| (c * shade).min(1.0));
+        for t in 1..face.len() - 1 {
+            let tri = [face[0], face[t], face[t + 1]].map(|v| screen[v as usize]);
+            let real = [t == 1, true, t + 2 == face.len()];
+            raster_triangle(
+                &tri,
+                real,
+                color,
+                0.9,
+                style.edges,
+                w,
+                h,
+                &mut rgb,
+                &mut depth,
+            );
+        }
+    }
+    let bias = 0.01 * cam.radius;
+    let blend = |x: usize, y: usize, c: [f64; 3], alpha: f64, rgb: &mut [f64]| {
+        let i = 3 * (x + w * y);
+        for k in 0..3 {
+            rgb[i + k] = (1.0 - alpha) * rgb[i + k] + alpha * c[k];
+        }
+    };
+    for m in marks {
+        if let Mark::Segment { a, b, color, width } = *m {
+            let (pa, pb) = (cam.project(a), cam.project(b));
+            if pa[2] <= 0.0 || pb[2] <= 0.0 {
+                continue;
+            }
+            let r = 0.5 * width.max(0.5) + 1.0;
+            let xs = (pa[0].min(pb[0]) - r).floor().max(0.0);
+            let xe = (pa[0].max(pb[0]) + r).ceil().min(w as f64 - 1.0);
+            let ys = (pa[1].min(pb[1]) - r).floor().max(0.0);
+            let ye = (pa[1].max(pb[1]) + r).ceil().min(h as f64 - 1.0);
+            if xe < xs || ye < ys {
+                continue;
+            }
+            let (dx, dy) = (pb[0] - pa[0], pb[1] - pa[1]);
+            let len2 = (dx * dx + dy * dy).max(1e-12);
+            for y in ys as usize..=ye as usize {
+                for x in xs as usize..=xe as usize {
+                    let (px, py) = (x as f64 + 0.5, y as f64 + 0.5);
+                    let t = (((px - pa[0]) * dx + (py - pa[1]) * dy) / len2).clamp(0.0, 1.0);
+                    let (qx, qy) = (pa[0] + t * dx, pa[1] + t * dy);
+                    let d = ((px - qx).powi(2) + (py - qy).powi(2)).sqrt();
+                    let alpha = (0.5 * width + 0.5 - d).clamp(0.0, 1.0);
+                    let z = pa[2] + t * (pb[2] - pa[2]);
+                    if alpha > 0.0 && z <= depth[x + w * y] + bias {
+                        blend(x, y, color, alpha, &mut rgb);
+                    }
+                }
+            }
+        }
+    }
+    for m in marks {
+        if let Mark::Dot { at, radius, color } = *m {
+            let c = cam.project(at);
+            if c[2] <= 0.0 || !(c[0] >= 0.0 && c[0] < w as f64 && c[1] >= 0.0 && c[1] < h as f64) {
+                continue;
+            }
+            if c[2] > depth[c[0] as usize + w * c[1] as usize] + bias {
+                continue;
+            }
+            let r = radius.max(1.0) + 1.5;
+            let xs = (c[0] - r).floor().max(0.0) as usize;
+            let xe = (c[0] + r).ceil().min(w as f64 - 1.0) as usize;
+            let ys = (c[1] - r).floor().max(0.0) as usize;
+            let ye = (c[1] + r).ceil().min(h as f64 - 1.0) as usize;
+            for y in ys..=ye {
+                for x in xs..=xe {
+                    let d =
+                        ((x as f64 + 0.5 - c[0]).powi(2) + (y as f64 + 0.5 - c[1]).powi(2)).sqrt();
+                    // a dark ring of 1.5 px around the disc
+                    let outer = (radius + 1.5 + 0.5 - d).clamp(0.0, 1.0);
+                    if outer > 0.0 {
+                        blend(x, y, [0.05, 0.05, 0.05], outer, &mut rgb);
+                    }
+                    let inner = (radius + 0.5 - d).clamp(0.0, 1.0);
+                    if inner > 0.0 {
+                        blend(x, y, color, inner, &mut rgb);
+                    }
+                }
+            }
+        }
+    }
+    Image::new(w, h, 3, rgb).expect("valid size")
+}
