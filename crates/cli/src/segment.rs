@@ -13,9 +13,42 @@ use stokes_phasefield::segment::{self, SegmentOptions};
 pub struct SegmentArgs {
     #[command(flatten)]
     pub at: AtArgs,
-    /// Where to write the label image (one distinct colour per region; .png or .ppm).
-    #[arg(long, value_name = "FILE", default_value = "segments.png")]
-    pub out: PathBuf,
+    /// Segment a triangle mesh instead of an image (.obj, .ply, .off, .mesh): its faces,
+    /// joined across edges of high v after AT denoising of the normals
+    /// (`stokes mesh-denoise`'s loop and defaults; --alpha, --lambda, --eps are the
+    /// image's, see --mesh-alpha, --mesh-lambda). --out is then a PLY coloured by region.
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["image", "builtin", "mask"])]
+    pub mesh: Option<PathBuf>,
+    /// With --mesh: the fidelity weight α of the normals.
+    #[arg(
+        long,
+        default_value_t = 0.02,
+        value_name = "A",
+        allow_negative_numbers = true
+    )]
+    pub mesh_alpha: f64,
+    /// With --mesh: the discontinuity cost λ, in mean edge lengths.
+    #[arg(
+        long,
+        default_value_t = 0.05,
+        value_name = "L",
+        allow_negative_numbers = true
+    )]
+    pub mesh_lambda: f64,
+    /// With --mesh: regions with fewer faces than this fraction of all faces (and than 16)
+    /// are merged into the neighbour they share most edges with.
+    #[arg(
+        long,
+        default_value_t = 0.01,
+        value_name = "F",
+        allow_negative_numbers = true
+    )]
+    pub min_fraction: f64,
+    /// Where to write the label image (one distinct colour per region; .png or .ppm), or
+    /// with --mesh the labelled mesh (.ply: face colours and a face property `label`).
+    /// Default segments.png, or segments.ply with --mesh.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
     /// Also write the restored image u.
     #[arg(long, value_name = "FILE")]
     pub denoised: Option<PathBuf>,
@@ -38,8 +71,100 @@ pub struct SegmentArgs {
     pub json: bool,
 }
 
+/// Runs `segment --mesh`.
+fn run_mesh(a: &SegmentArgs, path: &std::path::Path) -> crate::CliResult<()> {
+    use crate::mesh_denoise::{bytes, check_ext, load_mesh, observer, progress};
+    use stokes_complex::io::{self, Attribute, MeshData};
+    use stokes_phasefield::mesh::{self, MeshOptions, MeshSegmentOptions};
+    let out = a
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("segments.ply"));
+    check_ext(&out, "ply")?;
+    if let Some(p) = &a.edges {
+        check_ext(p, "ply")?;
+    }
+    if !a.threshold.is_finite() {
+        return Err(format!("--threshold must be a number, got {}", a.threshold).into());
+    }
+    let input = load_mesh(Some(path), "")?;
+    let options = MeshOptions {
+        alpha: a.mesh_alpha,
+        lambda: a.mesh_lambda,
+        ..MeshOptions::default()
+    };
+    let seg = MeshSegmentOptions {
+        threshold: a.threshold,
+        min_fraction: a.min_fraction,
+    };
+    let pb = progress(options.outer_iterations, a.json);
+    let r = mesh::segment_mesh(&input.surface, &options, &seg, observer(&pb));
+    pb.finish_and_clear();
+    let (r, s) = r?;
+    let mut m = MeshData::new(r.positions.clone(), input.data.faces.clone());
+    m.face_colors = Some(
+        s.labels
+            .iter()
+            .map(|&l| bytes(segment::label_colour(l)))
+            .collect(),
+    );
+    m.face_attributes = vec![Attribute::new(
+        "label",
+        s.labels.iter().map(|&l| l as f64).collect(),
+    )];
+    let mut written = Vec::new();
+    io::write_mesh(&out, &m)?;
+    written.push(out.display().to_string());
+    if let Some(p) = &a.edges {
+        io::write_mesh(p, &crate::mesh_denoise::v_mesh(&input.data, &r))?;
+        written.push(p.display().to_string());
+    }
+    if a.json {
+        println!(
+            "{}",
+            json!({
+                "input": input.name,
+                "vertices": input.data.positions.len(),
+                "faces": input.data.faces.len(),
+                "regions": s.regions,
+                "sizes": s.sizes,
+                "iterations": r.iterations,
+                "threshold": a.threshold,
+                "min_fraction": a.min_fraction,
+                "alpha": a.mesh_alpha,
+                "lambda": a.mesh_lambda,
+                "out": out.display().to_string(),
+                "written": written,
+            })
+        );
+        return Ok(());
+    }
+    println!(
+        "input: {} ({} vertices, {} faces)",
+        input.name,
+        input.data.positions.len(),
+        input.data.faces.len()
+    );
+    println!(
+        "AT on normals: alpha {}, lambda {} (mean edge lengths); {} rounds",
+        a.mesh_alpha, a.mesh_lambda, r.iterations
+    );
+    println!("regions: {} (sizes {:?})", s.regions, s.sizes);
+    for p in &written {
+        eprintln!("wrote {p}");
+    }
+    Ok(())
+}
+
 /// Runs the command.
 pub fn run(a: &SegmentArgs) -> crate::CliResult<()> {
+    if let Some(p) = &a.mesh {
+        return run_mesh(a, p);
+    }
+    let out_path = a
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("segments.png"));
     let options = a.at.options()?;
     if !a.threshold.is_finite() {
         return Err(format!("--threshold must be a number, got {}", a.threshold).into());
@@ -50,7 +175,7 @@ pub fn run(a: &SegmentArgs) -> crate::CliResult<()> {
         problem.image.height(),
         problem.image.channels(),
     );
-    check_output(&a.out, 3)?;
+    check_output(&out_path, 3)?;
     if let Some(p) = &a.denoised {
         check_output(p, c)?;
     }
@@ -86,8 +211,8 @@ pub fn run(a: &SegmentArgs) -> crate::CliResult<()> {
 
     // all computed: write everything
     let mut written = Vec::new();
-    write_image(&a.out, &segment::label_image(&seg.labels, w, h)?, 8)?;
-    written.push(a.out.display().to_string());
+    write_image(&out_path, &segment::label_image(&seg.labels, w, h)?, 8)?;
+    written.push(out_path.display().to_string());
     if let Some(p) = &a.denoised {
         write_image(p, &r.u, 8)?;
         written.push(p.display().to_string());
@@ -116,7 +241,7 @@ pub fn run(a: &SegmentArgs) -> crate::CliResult<()> {
     o.insert("threshold".into(), json!(a.threshold));
     o.insert("min_size".into(), json!(a.min_size));
     o.insert("scale_space".into(), json!(series));
-    o.insert("out".into(), json!(a.out.display().to_string()));
+    o.insert("out".into(), json!(out_path.display().to_string()));
     o.insert("written".into(), json!(written));
     if a.json {
         println!("{out}");

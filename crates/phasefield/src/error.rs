@@ -86,6 +86,44 @@ pub enum PhaseFieldError {
         /// The relative residual reached.
         residual: f64,
     },
+    /// A face of a mesh is not a triangle (the mesh methods need triangles).
+    #[error("face {face} has {vertices} vertices; the mesh methods need triangles")]
+    NotTriangle {
+        /// The face id (0-based).
+        face: usize,
+        /// Its vertex count.
+        vertices: usize,
+    },
+    /// A face of a mesh has (numerically) zero area, so it has no normal.
+    #[error("face {face} is degenerate (area {area:e}): it has no normal")]
+    DegenerateFace {
+        /// The face id (0-based).
+        face: usize,
+        /// Its area.
+        area: f64,
+    },
+    /// A face id (of an inpainting mask, say) is not a face of the mesh.
+    #[error("face id {face} is out of range: the mesh has {faces} faces")]
+    FaceOutOfRange {
+        /// The offending id.
+        face: usize,
+        /// The number of faces.
+        faces: usize,
+    },
+    /// A Hodge star ⋆₁ that must be positive is not (a circumcentric dual on a mesh with
+    /// obtuse or right angle pairs opposite an edge).
+    #[error(
+        "the {dual} Hodge star on edge {edge} is {value:e}, not positive: the AT cross term \
+         would not be convex (use the barycentric dual for such meshes)"
+    )]
+    NonPositiveStar {
+        /// The dual structure's name.
+        dual: String,
+        /// The edge id.
+        edge: usize,
+        /// ⋆₁ on it.
+        value: f64,
+    },
 }
 
 /// `Ok(())` if `value` is positive and finite.

@@ -93,15 +93,26 @@
 //!
 //! [`images::restore`] runs the model on an [`stokes_complex::Image`] (α = 0 on the pixels a
 //! mask marks unknown); [`segment`] labels the connected regions that low v separates.
+//!
+//! # Digital surfaces and triangle meshes
+//!
+//! [`surfaces::regularize_face_field`] runs the same AT^{2,0} on a field given per 2-cell of
+//! any 2-complex (pixels, surfels, triangles); [`digital::features`] delineates the sharp
+//! features of a voxel set from its integral-invariant normals; [`mesh::denoise_mesh`],
+//! [`mesh::segment_mesh`] and [`mesh::inpaint_mesh`] denoise, segment and inpaint triangle
+//! meshes through their face normals (seed 002's loop).
 
 #![warn(missing_docs)]
 
+pub mod digital;
 mod error;
 mod gram;
 pub mod images;
 mod linear;
+pub mod mesh;
 mod model;
 pub mod segment;
+pub mod surfaces;
 pub mod synthetic;
 
 pub use error::PhaseFieldError;

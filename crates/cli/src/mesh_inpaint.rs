@@ -1,0 +1,222 @@
+//! `stokes mesh-inpaint`: normals and positions restored over a face mask with the
+//! Ambrosio–Tortorelli model (α = 0 on the masked faces), against plain hole filling.
+
+use crate::mesh_denoise::{
+    MeshAtArgs, check_ext, check_mesh_output, draw, load_mesh, observer, progress, rounds_json,
+    v_mesh, with_positions,
+};
+use clap::Args;
+use serde_json::{Value, json};
+use std::path::{Path, PathBuf};
+use stokes_complex::io;
+use stokes_phasefield::mesh;
+use stokes_phasefield::surfaces::angle_deg;
+
+/// Arguments of `stokes mesh-inpaint`.
+#[derive(Args, Debug)]
+pub struct MeshInpaintArgs {
+    /// The triangle mesh (.obj, .ply, .off, .mesh). Without it (and without --mask), the
+    /// built-in cube with a patch across one of its edges unknown and scrambled.
+    #[arg(long, value_name = "FILE")]
+    pub mesh: Option<PathBuf>,
+    /// The unknown faces: a text file with one 0-based face id per line (blank lines and
+    /// lines starting with # are skipped).
+    #[arg(long, value_name = "FILE")]
+    pub mask: Option<PathBuf>,
+    #[command(flatten)]
+    pub at: MeshAtArgs,
+    /// Where to write the inpainted mesh (same vertices in the same order, same faces).
+    #[arg(long, value_name = "FILE", default_value = "inpainted.obj")]
+    pub out: PathBuf,
+    /// Also write the plain hole filling (the membrane) for comparison.
+    #[arg(long, value_name = "FILE")]
+    pub plain: Option<PathBuf>,
+    /// Also write a PLY with v per vertex and per face.
+    #[arg(long, value_name = "FILE")]
+    pub edges: Option<PathBuf>,
+    /// Also draw the result (faces coloured by v) as a PNG.
+    #[arg(long, value_name = "FILE")]
+    pub png: Option<PathBuf>,
+    /// Print one JSON object on stdout (no progress bar).
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Reads a face mask: one 0-based face id per line; errors name the line and the id.
+pub(crate) fn read_mask(path: &Path, faces: usize) -> crate::CliResult<Vec<usize>> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut ids = Vec::new();
+    let mut seen = vec![false; faces];
+    for (k, line) in text.lines().enumerate() {
+        let s = line.trim();
+        if s.is_empty() || s.starts_with('#') {
+            continue;
+        }
+        let f: usize = s.parse().map_err(|_| {
+            format!(
+                "{} line {}: '{s}' is not a face id (a 0-based integer)",
+                path.display(),
+                k + 1
+            )
+        })?;
+        if f >= faces {
+            return Err(format!(
+                "{} line {}: face id {f} is out of range (the mesh has {faces} faces)",
+                path.display(),
+                k + 1
+            )
+            .into());
+        }
+        if !seen[f] {
+            seen[f] = true;
+            ids.push(f);
+        }
+    }
+    if ids.is_empty() {
+        return Err(format!("{}: no face id in the mask", path.display()).into());
+    }
+    Ok(ids)
+}
+
+/// The built-in problem: the 12-per-side cube, the faces within 0.22 of the midpoint of its
+/// edge x = z = 1 unknown, their inner vertices scrambled; with the true normals.
+fn builtin_problem()
+-> crate::CliResult<(crate::mesh_denoise::LoadedMesh, Vec<usize>, Vec<[f64; 3]>)> {
+    let clean = mesh::cube_mesh(12)?;
+    let tris = mesh::triangles(clean.complex())?;
+    let (truth, _) = mesh::face_normals(&tris, clean.positions())?;
+    let p = clean.positions();
+    let mask: Vec<usize> = (0..tris.len())
+        .filter(|&f| {
+            let c: [f64; 3] =
+                std::array::from_fn(|k| tris[f].iter().map(|&i| p[i][k]).sum::<f64>() / 3.0);
+            ((c[0] - 1.0).powi(2) + (c[1] - 0.5).powi(2) + (c[2] - 1.0).powi(2)).sqrt() < 0.22
+        })
+        .collect();
+    let known = mesh::known_faces(tris.len(), &mask)?;
+    let mut on_known = vec![false; p.len()];
+    for (t, &k) in tris.iter().zip(&known) {
+        if k {
+            t.iter().for_each(|&i| on_known[i] = true);
+        }
+    }
+    let mut rng = stokes_phasefield::synthetic::Rng::new(9);
+    let mut q = p.to_vec();
+    for (x, &k) in q.iter_mut().zip(&on_known) {
+        if !k {
+            x.iter_mut().for_each(|c| *c += 0.3 * (rng.uniform() - 0.5));
+        }
+    }
+    let surface = stokes_complex::Embedded::new(clean.complex().clone(), q)?;
+    let data = io::MeshData::from_surface(&surface);
+    Ok((
+        crate::mesh_denoise::LoadedMesh {
+            data,
+            surface,
+            name: "built-in cube with a hole across an edge".into(),
+        },
+        mask,
+        truth,
+    ))
+}
+
+/// Runs the command.
+pub fn run(a: &MeshInpaintArgs) -> crate::CliResult<()> {
+    check_mesh_output(&a.out)?;
+    if let Some(p) = &a.plain {
+        check_mesh_output(p)?;
+    }
+    if let Some(p) = &a.edges {
+        check_ext(p, "ply")?;
+    }
+    if let Some(p) = &a.png {
+        check_ext(p, "png")?;
+    }
+    let (input, mask, truth) = match (&a.mesh, &a.mask) {
+        (None, None) => {
+            let (i, m, t) = builtin_problem()?;
+            (i, m, Some(t))
+        }
+        (None, Some(_)) => return Err("--mask needs --mesh".into()),
+        (Some(p), Some(m)) => {
+            let i = load_mesh(Some(p), "")?;
+            let mask = read_mask(m, i.data.faces.len())?;
+            (i, mask, None)
+        }
+        (Some(_), None) => return Err("--mesh needs --mask".into()),
+    };
+    let options = a.at.options();
+    let plain = mesh::fill_hole(&input.surface, &mask)?;
+    let pb = progress(options.outer_iterations, a.json);
+    let t = std::time::Instant::now();
+    let r = mesh::inpaint_mesh(&input.surface, &mask, &options, observer(&pb));
+    pb.finish_and_clear();
+    let r = r?;
+    let seconds = t.elapsed().as_secs_f64();
+    let out = with_positions(&input.data, &r.positions);
+    let mut written = Vec::new();
+    io::write_mesh(&a.out, &out)?;
+    written.push(a.out.display().to_string());
+    if let Some(p) = &a.plain {
+        io::write_mesh(p, &with_positions(&input.data, &plain))?;
+        written.push(p.display().to_string());
+    }
+    if let Some(p) = &a.edges {
+        io::write_mesh(p, &v_mesh(&input.data, &r))?;
+        written.push(p.display().to_string());
+    }
+    if let Some(p) = &a.png {
+        draw(p, &out, &r.face_v)?;
+        written.push(p.display().to_string());
+    }
+    // against the truth (built-in only): the worst normal error over the hole
+    let errors = match &truth {
+        Some(truth) => {
+            let tris = mesh::triangles(input.surface.complex())?;
+            let worst = |pos: &[[f64; 3]]| -> crate::CliResult<f64> {
+                let (n, _) = mesh::face_normals(&tris, pos)?;
+                Ok(mask
+                    .iter()
+                    .map(|&f| angle_deg(n[f], truth[f]))
+                    .fold(0.0, f64::max))
+            };
+            Some((worst(&plain)?, worst(&r.positions)?))
+        }
+        None => None,
+    };
+    if a.json {
+        let mut o = json!({
+            "input": input.name,
+            "vertices": input.data.positions.len(),
+            "faces": input.data.faces.len(),
+            "unknown_faces": mask.len(),
+            "mean_edge_length": r.mean_edge_length,
+            "iterations": r.iterations,
+            "rounds": rounds_json(&r),
+            "worst_normal_error_deg": errors.map(|(p, q)| json!({"plain": p, "at": q})),
+            "seconds": seconds,
+            "out": a.out.display().to_string(),
+            "written": written,
+        });
+        if let (Some(o), Value::Object(p)) = (o.as_object_mut(), a.at.json()) {
+            o.extend(p);
+        }
+        println!("{o}");
+        return Ok(());
+    }
+    println!(
+        "input: {} ({} vertices, {} faces, {} unknown)",
+        input.name,
+        input.data.positions.len(),
+        input.data.faces.len(),
+        mask.len()
+    );
+    println!("rounds: {} in {seconds:.2} s", r.iterations);
+    if let Some((p, q)) = errors {
+        println!("worst normal error over the hole: plain filling {p:.2}°, AT {q:.2}°");
+    }
+    for p in &written {
+        eprintln!("wrote {p}");
+    }
+    Ok(())
+}
