@@ -27,9 +27,9 @@ pub fn run(a: &ConvertArgs) -> crate::CliResult<()> {
     let unref = m.unreferenced_vertices();
     if a.drop_unreferenced && !unref.is_empty() {
         m.drop_unreferenced_vertices();
-        eprintln!("dropped {} unreferenced vertices", unref.len());
+        crate::note!("dropped {} unreferenced vertices", unref.len());
     } else if !unref.is_empty() {
-        eprintln!(
+        crate::note!(
             "note: {} unreferenced vertices kept (first: {}); --drop-unreferenced removes them",
             unref.len(),
             unref[0]
@@ -54,7 +54,7 @@ pub fn run(a: &ConvertArgs) -> crate::CliResult<()> {
     } else {
         io::write_mesh(&a.out, &m)?;
     }
-    eprintln!(
+    crate::note!(
         "wrote {} ({} vertices, {} faces, {} tetrahedra)",
         a.out.display(),
         m.positions.len(),

@@ -403,7 +403,7 @@ pub fn run(a: &CrossfieldArgs) -> crate::CliResult<()> {
             shown.join(",")
         );
         for w in &wrote {
-            eprintln!("wrote {w}");
+            crate::note!("wrote {w}");
         }
     }
     Ok(())

@@ -2,9 +2,8 @@
 //! with its discontinuity map; the options shared with `stokes segment`.
 
 use clap::{Args, ValueEnum};
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use indicatif::ProgressBar;
 use serde_json::{Value, json};
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use stokes_complex::Image;
 use stokes_complex::raster::{read_image, write_image};
@@ -203,7 +202,7 @@ impl AtArgs {
             (None, Some(BuiltinArg::CrackTip)) => {
                 let (g, mask) = synthetic::crack_tip(110);
                 if !quiet {
-                    eprintln!(
+                    crate::note!(
                         "running on the built-in crack tip (110×110 grey, √r·sin(θ/2), a disk of \
                          radius 27.5 unknown around the tip), the full image as the reference"
                     );
@@ -222,7 +221,7 @@ impl AtArgs {
             (None, _) => {
                 let (clean, noisy) = synthetic::builtin();
                 if !quiet {
-                    eprintln!(
+                    crate::note!(
                         "{}running on the built-in noisy image ({1}×{1} RGB, four flat shapes \
                          plus Gaussian noise σ = 0.1, seed 2024), its clean version as the \
                          reference",
@@ -299,17 +298,7 @@ pub(crate) fn check_output(path: &Path, channels: usize) -> crate::CliResult<()>
 pub(crate) fn progress(options: &RestoreOptions, hidden: bool) -> ProgressBar {
     let s = &options.schedule;
     let total = (s.lambdas.len() * s.epsilons.len() * s.max_iter) as u64;
-    let pb = ProgressBar::new(total);
-    if hidden || !std::io::stderr().is_terminal() {
-        pb.set_draw_target(ProgressDrawTarget::hidden());
-    } else {
-        pb.set_draw_target(ProgressDrawTarget::stderr());
-        if let Ok(style) = ProgressStyle::with_template("{elapsed:>4} [{bar:30}] {pos}/{len} {msg}")
-        {
-            pb.set_style(style.progress_chars("=> "));
-        }
-    }
-    pb
+    crate::progress::bar(total, hidden)
 }
 
 /// Runs the restoration with the progress bar.
@@ -538,7 +527,7 @@ pub fn run(a: &DenoiseArgs) -> crate::CliResult<()> {
         println!("regions: {}", s.regions);
     }
     for p in &outputs {
-        eprintln!("wrote {p}");
+        crate::note!("wrote {p}");
     }
     Ok(())
 }

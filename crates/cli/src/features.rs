@@ -3,9 +3,7 @@
 
 use crate::mesh_denoise::{bytes, check_ext};
 use clap::{Args, ValueEnum};
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde_json::json;
-use std::io::IsTerminal;
 use std::path::PathBuf;
 use stokes_complex::BinaryVolume;
 use stokes_complex::io::{self, Attribute, MeshData};
@@ -126,16 +124,7 @@ pub fn run(a: &FeaturesArgs) -> crate::CliResult<()> {
         epsilons: a.eps.clone(),
         ..FeatureOptions::default()
     };
-    let pb = ProgressBar::new((options.epsilons.len() * options.max_iter) as u64);
-    if a.json || !std::io::stderr().is_terminal() {
-        pb.set_draw_target(ProgressDrawTarget::hidden());
-    } else {
-        pb.set_draw_target(ProgressDrawTarget::stderr());
-        if let Ok(style) = ProgressStyle::with_template("{elapsed:>4} [{bar:30}] {pos}/{len} {msg}")
-        {
-            pb.set_style(style.progress_chars("=> "));
-        }
-    }
+    let pb = crate::progress::bar((options.epsilons.len() * options.max_iter) as u64, a.json);
     let max_iter = options.max_iter as u64;
     let t = std::time::Instant::now();
     let f = digital::features(&vol, &options, |e| match e {
@@ -226,7 +215,7 @@ pub fn run(a: &FeaturesArgs) -> crate::CliResult<()> {
         f.iterations
     );
     for p in &written {
-        eprintln!("wrote {p}");
+        crate::note!("wrote {p}");
     }
     Ok(())
 }

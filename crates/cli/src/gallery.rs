@@ -85,7 +85,7 @@ impl Gallery {
 
     fn progress(&mut self, what: &str) {
         self.step += 1;
-        eprintln!("[{}/{STEPS}] {what}", self.step);
+        crate::note!("[{}/{STEPS}] {what}", self.step);
     }
 
     fn path(&self, name: &str) -> PathBuf {
@@ -131,7 +131,7 @@ pub fn run(a: &GalleryArgs) -> crate::CliResult<()> {
     cross_fields(&mut g)?;
     ricci(&mut g)?;
     poisson(&mut g)?;
-    eprintln!("gallery done in {:.1} s", start.elapsed().as_secs_f64());
+    crate::note!("gallery done in {:.1} s", start.elapsed().as_secs_f64());
     Ok(())
 }
 
@@ -175,7 +175,7 @@ fn denoise(g: &mut Gallery) -> crate::CliResult<()> {
         }
     })?;
     let out = images::quantize(&r.u, 8)?;
-    eprintln!(
+    crate::note!(
         "  {} alternations in {:.2} s; PSNR input {:.2} dB, output {:.2} dB",
         r.report.iterations,
         r.report.seconds,
@@ -184,7 +184,7 @@ fn denoise(g: &mut Gallery) -> crate::CliResult<()> {
     );
     let (w, h) = (noisy.width(), noisy.height());
     let seg = segment::segment_image(w, h, options.variant, &r.v, &SegmentOptions::default())?;
-    eprintln!("  {} regions", seg.regions);
+    crate::note!("  {} regions", seg.regions);
     g.png("denoise-input.png", &noisy)?;
     g.png("denoise-output.png", &out)?;
     g.png("denoise-edges.png", &r.edge_image())?;
@@ -374,7 +374,7 @@ fn generators_picture(g: &mut Gallery) -> crate::CliResult<()> {
     g.progress("homology generators on the genus-2 surface");
     let s = generators::genus_surface(2, 4)?;
     let loops = stokes_topology::homology_generators(s.complex())?;
-    eprintln!(
+    crate::note!(
         "  {} loops of {} edges",
         loops.len(),
         loops
@@ -462,7 +462,7 @@ fn harmonic_picture(g: &mut Gallery) -> crate::CliResult<()> {
     let s = generators::torus(1.0, 0.4, nu, nv)?;
     let calc = Calculus::<_, Dim2>::new(&s)?;
     let (_, basis) = harmonic_basis_from_cohomology(&calc, s.complex())?;
-    eprintln!(
+    crate::note!(
         "  {} forms, |dh| ≤ {:.1e}, |δh| ≤ {:.1e}",
         basis.forms.len(),
         basis.closed_residual,
@@ -588,7 +588,7 @@ fn cross_fields(g: &mut Gallery) -> crate::CliResult<()> {
         .collect();
     let cf = flat_metric_cross_field(&conn, &cones, &RicciOptions::default())?;
     let found = cf.field.singularities(&conn)?;
-    eprintln!(
+    crate::note!(
         "  cube sphere: {} singularities (indices {:?})",
         found.len(),
         found.iter().map(|s| s.index).collect::<Vec<_>>()
@@ -607,7 +607,7 @@ fn cross_fields(g: &mut Gallery) -> crate::CliResult<()> {
     let conn = Connection::from_embedding(&s)?;
     let sm = smoothest_field(&conn, &SmoothestOptions::default())?;
     let found = sm.field.singularities(&conn)?;
-    eprintln!(
+    crate::note!(
         "  genus 2: smoothest 4-field, {} singularities, index sum {} (4χ = {})",
         found.len(),
         found.iter().map(|s| s.index as i64).sum::<i64>(),
@@ -639,7 +639,7 @@ fn flow(
         },
     )?;
     let shown: Vec<String> = history.iter().map(|p| format!("{:.1e}", p[1])).collect();
-    eprintln!("  max |K − K̄| per iteration: {}", shown.join(", "));
+    crate::note!("  max |K − K̄| per iteration: {}", shown.join(", "));
     Ok((flat, history))
 }
 
@@ -651,7 +651,7 @@ fn ricci(g: &mut Gallery) -> crate::CliResult<()> {
     let (s, corners) = crate::builtin::cube_sphere(if g.small { 4 } else { 12 })?;
     let cones: Vec<Cone> = corners.iter().map(|&v| Cone::quarter_turns(v, 1)).collect();
     let (flat, cube_history) = flow(&s, &cones)?;
-    eprintln!(
+    crate::note!(
         "  cube sphere: {} Newton steps, max |K − K̄| = {:.2e}",
         flat.iterations(),
         flat.max_curvature_error()
@@ -663,7 +663,7 @@ fn ricci(g: &mut Gallery) -> crate::CliResult<()> {
             (l.min(x), h.max(x))
         });
     let span = (hi - lo).max(1e-12);
-    eprintln!("  conformal factor u in [{lo:.3}, {hi:.3}]");
+    crate::note!("  conformal factor u in [{lo:.3}, {hi:.3}]");
     let color_u = |x: f64| viridis((x - lo) / span);
 
     // the layout: pale faces, edges coloured by the mean u of their ends
@@ -720,7 +720,7 @@ fn ricci(g: &mut Gallery) -> crate::CliResult<()> {
     let (nu, nv) = if g.small { (16, 8) } else { (48, 16) };
     let torus = generators::torus(1.0, 0.4, nu, nv)?;
     let (tflat, torus_history) = flow(&torus, &[])?;
-    eprintln!(
+    crate::note!(
         "  torus: {} Newton steps, max |K| = {:.2e}",
         tflat.iterations(),
         tflat.max_curvature_error()
@@ -769,7 +769,7 @@ fn poisson(g: &mut Gallery) -> crate::CliResult<()> {
     for level in levels {
         let s = generators::icosphere(level)?;
         let (hs, e_max, e_l2) = poisson_error(&s)?;
-        eprintln!(
+        crate::note!(
             "  level {level}: {} vertices, h = {hs:.4}, max error {e_max:.3e}, L2 error {e_l2:.3e}",
             s.complex().num_vertices()
         );

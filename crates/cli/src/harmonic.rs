@@ -86,7 +86,7 @@ fn compute<'a>(
         match r {
             Ok((basis, cohomology, method)) => {
                 if let Some(e) = &first_err {
-                    eprintln!("circumcentric dual failed ({e}); used the barycentric dual");
+                    crate::note!("circumcentric dual failed ({e}); used the barycentric dual");
                 }
                 return Ok(Basis {
                     calc,
@@ -173,7 +173,7 @@ fn hodge_report(surface: &Embedded<SurfaceMesh>, path: &Path) -> crate::CliResul
         .fold(0.0f64, |m, x| m.max(x.abs()))
             / (nw * nw).max(f64::MIN_POSITIVE);
         if let Some(e) = first_err {
-            eprintln!("circumcentric dual failed ({e}); used the barycentric dual");
+            crate::note!("circumcentric dual failed ({e}); used the barycentric dual");
         }
         return Ok(json!({
             "file": path.display().to_string(),
@@ -309,7 +309,7 @@ pub fn run(a: &HarmonicArgs) -> crate::CliResult<()> {
         stokes_complex::io::write_mesh(out, &m)?;
         let ep = edges_path(out);
         stokes_complex::io::write_atomic(&ep, |w| write_edges(w, surface.complex(), forms))?;
-        eprintln!("wrote {} and {}", out.display(), ep.display());
+        crate::note!("wrote {} and {}", out.display(), ep.display());
     }
     if let Some(png) = &a.png {
         let mags: Vec<f64> = match sharps.first() {
@@ -330,7 +330,7 @@ pub fn run(a: &HarmonicArgs) -> crate::CliResult<()> {
         };
         let img = crate::render::render(&mesh, Some(&colors), &style);
         stokes_complex::raster::write_image(png, &img, 8)?;
-        eprintln!("wrote {}", png.display());
+        crate::note!("wrote {}", png.display());
     }
     let seconds = start.elapsed().as_secs_f64();
     report.insert("seconds".into(), json!(seconds));

@@ -21,6 +21,36 @@ pub struct HomologyArgs {
     /// this OBJ file: the mesh vertices as `v` lines and one closed polyline `l` per loop.
     #[arg(long, value_name = "FILE.obj")]
     generators: Option<PathBuf>,
+    /// Write integer chains generating Hₖ(C; Z) in every degree to this JSON file (any
+    /// complex): per degree, one cycle per free summand (order 0) and one per torsion summand
+    /// (its order t and a (k+1)-chain σ with ∂σ = t·γ), each as [cell, coefficient] pairs.
+    #[arg(long, value_name = "FILE.json")]
+    chains: Option<PathBuf>,
+}
+
+/// Writes the generators of every degree as JSON (`stokes homology --chains`).
+fn write_chains<C: CellComplex>(c: &C, path: &std::path::Path) -> crate::CliResult<()> {
+    let basis = stokes_topology::homology_generators_all(c)?;
+    let pairs = |ch: &[(usize, i64)]| ch.iter().map(|&(i, x)| json!([i, x])).collect::<Vec<_>>();
+    let degrees: Vec<Value> = basis
+        .generators
+        .iter()
+        .enumerate()
+        .map(|(k, gens)| {
+            let g: Vec<Value> = gens
+                .iter()
+                .map(|g| json!({"order": g.order, "chain": pairs(&g.chain), "bounding": pairs(&g.bounding)}))
+                .collect();
+            json!({"degree": k, "generators": g})
+        })
+        .collect();
+    let doc = json!({"cells": c.cell_counts(), "degrees": degrees});
+    let err = |source| IoError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    stokes_complex::io::write_atomic(path, |w| writeln!(w, "{doc}").map_err(err))?;
+    Ok(())
 }
 
 /// Writes the vertices and one closed `l` polyline per loop (1-based OBJ indices).
@@ -53,8 +83,14 @@ fn write_generators(
 }
 
 /// The report for one complex.
-fn report<C: CellComplex>(c: &C) -> crate::CliResult<serde_json::Map<String, Value>> {
+fn report<C: CellComplex>(
+    c: &C,
+    chains: Option<&PathBuf>,
+) -> crate::CliResult<serde_json::Map<String, Value>> {
     let h = stokes_topology::homology(c)?;
+    if let Some(path) = chains {
+        write_chains(c, path)?;
+    }
     let o = c.orientation();
     let components = c.connected_components().count;
     let mut m = serde_json::Map::new();
@@ -98,7 +134,7 @@ pub fn run(a: &HomologyArgs) -> crate::CliResult<()> {
             if a.generators.is_some() {
                 return Err("--generators needs a surface mesh, not a tetrahedral one".into());
             }
-            (name, report(&mesh.to_simplicial()?)?)
+            (name, report(&mesh.to_simplicial()?, a.chains.as_ref())?)
         }
         Input::Mesh(mesh, name) => {
             if let Some(path) = &a.generators {
@@ -112,21 +148,27 @@ pub fn run(a: &HomologyArgs) -> crate::CliResult<()> {
             }
             (
                 name,
-                report(&PolygonComplex::new(mesh.positions.len(), &mesh.faces)?)?,
+                report(
+                    &PolygonComplex::new(mesh.positions.len(), &mesh.faces)?,
+                    a.chains.as_ref(),
+                )?,
             )
         }
         _ if a.generators.is_some() => {
             return Err("--generators needs a surface mesh (--mesh or a built-in surface)".into());
         }
-        Input::Image(img, name) => (name, report(&img.grid(1.0)?)?),
+        Input::Image(img, name) => (name, report(&img.grid(1.0)?, a.chains.as_ref())?),
         Input::Volume(vol, name) => {
             let solid = vol.threshold(args.threshold).to_cubical(vol.spacing)?;
-            (name, report(&solid)?)
+            (name, report(&solid, a.chains.as_ref())?)
         }
     };
     m.insert("input".into(), json!(name));
     if let Some((count, _)) = &generators {
         m.insert("generators".into(), json!(count));
+    }
+    if let Some(path) = &a.chains {
+        m.insert("chains".into(), json!(path.display().to_string()));
     }
     if a.json {
         println!("{}", Value::Object(m));
@@ -155,6 +197,9 @@ pub fn run(a: &HomologyArgs) -> crate::CliResult<()> {
     }
     if let Some((count, path)) = generators {
         println!("generators: {count} loops, wrote {path}");
+    }
+    if let Some(path) = &a.chains {
+        println!("chains: wrote {}", path.display());
     }
     Ok(())
 }

@@ -172,7 +172,7 @@ pub fn run(a: &InfoArgs) -> crate::CliResult<()> {
         let (mesh, colors) = picture_mesh(&input, a.input.threshold)?;
         let img = crate::render::render(&mesh, colors.as_deref(), &crate::render::Style::default());
         stokes_complex::raster::write_image(path, &img, 8)?;
-        eprintln!("wrote {}", path.display());
+        crate::note!("wrote {}", path.display());
     }
     if a.json {
         println!("{}", Value::Object(report));

@@ -2,27 +2,48 @@
 //!
 //! Conventions shared by every subcommand: vertex, edge and face ids are 0-based in file
 //! order; file formats are chosen by extension; with `--json` stdout holds exactly one JSON
-//! object (messages go to stderr); errors print one line and exit with status 1; files are
-//! written whole or not at all.
+//! object (messages and progress go to stderr; `--quiet` silences them); files are written
+//! whole or not at all; an error prints one line on stderr and sets the exit status:
+//!
+//! | status | meaning |
+//! |---|---|
+//! | 0 | success |
+//! | 1 | bad input: an unreadable or malformed file, an unsuitable mesh, a parameter out of range |
+//! | 2 | usage: an unknown flag, a missing or malformed argument (clap) |
+//! | 3 | numerical failure: a system not positive definite or singular, an iteration that did not converge |
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
 mod builtin;
 mod convert;
+mod crossfield;
 mod denoise;
+mod exit;
+mod features;
+mod gallery;
+mod harmonic;
 mod homology;
 mod info;
 mod input;
+mod mesh_denoise;
+mod mesh_inpaint;
 mod operator;
+mod plot;
+mod progress;
 mod render;
+mod ricci;
 mod segment;
 mod spectrum;
 
 /// Discrete exterior calculus on cell complexes.
 #[derive(Parser)]
 #[command(name = "stokes", version, about, long_about = None)]
+#[command(after_help = "Exit status: 0 success, 1 bad input, 2 usage, 3 numerical failure.")]
 struct Cli {
+    /// Silence progress bars and messages on stderr (errors are still printed).
+    #[arg(long, short, global = true)]
+    quiet: bool,
     #[command(subcommand)]
     command: Command,
 }
@@ -42,6 +63,8 @@ enum Command {
     #[command(
         after_help = "Example: stokes operator --mesh bunny.obj --op laplacian --out L.mtx --cells L.cells\n\
         Example: stokes operator --builtin sphere --op mass --dual mixed --out M.mtx\n\
+        Example: stokes operator --mesh bad.obj --op laplacian --dual intrinsic-delaunay --mollify 1e-5 --out L.mtx\n\
+        Example: stokes operator --mesh m.obj --op star1 --dual weighted --weights w.txt --out S.mtx\n\
         Example: stokes operator --list"
     )]
     Operator(operator::OperatorArgs),
@@ -68,7 +91,8 @@ enum Command {
     /// space.
     #[command(
         after_help = "Example: stokes segment --image noisy.png --out labels.png --json\n\
-        Example: stokes segment --image noisy.png --lambda 0.08,0.04,0.02,0.01 --scale-space scale --out labels.png"
+        Example: stokes segment --image noisy.png --lambda 0.08,0.04,0.02,0.01 --scale-space scale --out labels.png\n\
+        Example: stokes segment --mesh part.obj --out labels.ply --json"
     )]
     Segment(segment::SegmentArgs),
     /// Integral homology in every degree: Betti numbers and torsion coefficients (exact Smith
@@ -77,13 +101,83 @@ enum Command {
     #[command(
         after_help = "Example: stokes homology --builtin klein-bottle --json\n\
         Example: stokes homology --mesh bunny.obj\n\
+        Example: stokes homology --builtin torus --generators loops.obj --json\n\
+        Example: stokes homology --builtin klein-bottle --chains chains.json\n\
         Example: stokes homology              (the built-in genus-2 surface)"
     )]
     Homology(homology::HomologyArgs),
+    /// A basis of harmonic 1-forms (dh = 0, δh = 0) of a surface: by cohomology (slicing along
+    /// tree-cotree loops, then the harmonic representative) on closed orientable surfaces, by
+    /// harmonic parts of random forms otherwise; the Hodge decomposition of a given 1-form;
+    /// the period matrix. Without an input, the built-in genus-2 surface.
+    #[command(
+        after_help = "Example: stokes harmonic --json              (the built-in genus-2 surface: 4 forms)\n\
+        Example: stokes harmonic --mesh bunny.obj --out basis.ply --png h0.png\n\
+        Example: stokes harmonic --builtin torus --holomorphic\n\
+        Example: stokes harmonic --builtin annulus --hodge form.txt --json"
+    )]
+    Harmonic(harmonic::HarmonicArgs),
+    /// Discrete Ricci flow to prescribed cone curvature (K̄ = λπ/2 at the cones, zero
+    /// elsewhere): Newton on the convex conformal energy with Ptolemy flips, then the flat
+    /// metric laid out in the plane, written as OBJ with texture coordinates. Without --mesh,
+    /// a built-in cube sphere with its 8 corner cones.
+    #[command(
+        after_help = "Example: stokes ricci --out flat.obj              (built-in cube sphere, 8 cones λ = 1)\n\
+        Example: stokes ricci --mesh bunny.obj --cones \"0:1,17:1,230:2,400:2,999:2\" --out flat.obj --png flat.png\n\
+        Example: stokes ricci --mesh torus.obj --out flat.obj --json     (χ = 0: no cones needed)\n\
+        Example: stokes ricci --mesh disk.obj --angles \"12:1.5708\" --out flat.obj   (fixed boundary lengths)"
+    )]
+    Ricci(ricci::RicciArgs),
+    /// n-direction and cross fields on a closed triangle mesh: the smoothest field
+    /// (singularities placed automatically), or prescribed singularities (indices in 1/n
+    /// turns summing to nχ) by the flat-metric method (Ricci flow, seed 000) or a trivial
+    /// connection. Writes the field as PLY face properties, OBJ line segments and a picture.
+    #[command(
+        after_help = "Example: stokes crossfield --png cross.png              (smoothest cross field on the built-in cube sphere)\n\
+        Example: stokes crossfield --mesh bunny.obj --smoothest --n 4 --out field.ply --json\n\
+        Example: stokes crossfield --mesh sphere.obj --singularities \"0:2,17:2,230:2,400:2\" --out field.ply --lines arms.obj\n\
+        Example: stokes crossfield --mesh torus.obj --cones \"5:1,99:-1\" --method trivial-connection --png torus.png"
+    )]
+    Crossfield(crossfield::CrossfieldArgs),
+    /// Sharp features of a digital surface (the boundary of a voxel set): integral-invariant
+    /// normals regularised by Ambrosio–Tortorelli, v low on the features; a PLY coloured by
+    /// v. Without an input, a built-in voxel cube.
+    #[command(
+        after_help = "Example: stokes features --out features.ply              (built-in 32³ cube)\n\
+        Example: stokes features --implicit cylinder --size 48 --out cyl.ply --normals cyl-n.ply --png cyl.png\n\
+        Example: stokes features --volume shape.vol --radius 4 --json"
+    )]
+    Features(features::FeaturesArgs),
+    /// Denoise a triangle mesh: AT on the face normals, positions aligned with them, repeated
+    /// until stable; sharp edges are kept; only positions move. Without --mesh, the built-in
+    /// noisy cube.
+    #[command(
+        after_help = "Example: stokes mesh-denoise --out clean.obj --json              (built-in noisy cube)\n\
+        Example: stokes mesh-denoise --mesh scan.obj --out clean.obj --edges v.ply --png clean.png\n\
+        Example: stokes mesh-denoise --mesh scan.ply --lambda 0.1 --iterations 12 --out clean.ply"
+    )]
+    MeshDenoise(mesh_denoise::MeshDenoiseArgs),
+    /// Inpaint a triangle mesh over a face mask (one 0-based face id per line): AT fills in
+    /// the normals with the data term off on the mask, positions follow; sharp edges are
+    /// continued across the hole. Without --mesh, a built-in cube with a hole across an edge.
+    #[command(
+        after_help = "Example: stokes mesh-inpaint --json              (built-in cube with a hole)\n\
+        Example: stokes mesh-inpaint --mesh part.obj --mask faces.txt --out filled.obj --plain membrane.obj"
+    )]
+    MeshInpaint(mesh_inpaint::MeshInpaintArgs),
+    /// Regenerate every picture of docs/ from the built-in inputs (AT denoising, homology
+    /// generators, harmonic forms, cross fields, Ricci flow, the README surfaces) and the
+    /// convergence plots (SVG); each written path is printed.
+    #[command(
+        after_help = "Example: stokes gallery              (writes docs/img/*.png and *.svg)\n\
+        Example: stokes gallery --out /tmp/gallery --small"
+    )]
+    Gallery(gallery::GalleryArgs),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    progress::set_quiet(cli.quiet);
     let result = match cli.command {
         Command::Info(a) => info::run(&a),
         Command::Convert(a) => convert::run(&a),
@@ -92,12 +186,21 @@ fn main() -> ExitCode {
         Command::Denoise(a) => denoise::run(&a),
         Command::Segment(a) => segment::run(&a),
         Command::Homology(a) => homology::run(&a),
+        Command::Harmonic(a) => harmonic::run(&a),
+        Command::Ricci(a) => ricci::run(&a),
+        Command::Crossfield(a) => crossfield::run(&a),
+        Command::Features(a) => features::run(&a),
+        Command::MeshDenoise(a) => mesh_denoise::run(&a),
+        Command::MeshInpaint(a) => mesh_inpaint::run(&a),
+        Command::Gallery(a) => gallery::run(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("stokes: error: {e}");
-            ExitCode::FAILURE
+            // one line, whatever the message holds
+            let line = e.to_string().replace('\n', " ");
+            eprintln!("stokes: error: {line}");
+            ExitCode::from(exit::code(&*e))
         }
     }
 }

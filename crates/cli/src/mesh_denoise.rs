@@ -3,9 +3,8 @@
 //! `segment --mesh`.
 
 use clap::{Args, ValueEnum};
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use indicatif::ProgressBar;
 use serde_json::{Value, json};
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use stokes_complex::io::{self, Attribute, MeshData};
 use stokes_complex::{Embedded, SurfaceMesh};
@@ -187,18 +186,7 @@ pub(crate) fn bytes(c: [f64; 3]) -> [u8; 3] {
 
 /// The progress bar over rounds, on stderr; hidden with `--json` or off a terminal.
 pub(crate) fn progress(rounds: usize, hidden: bool) -> ProgressBar {
-    let pb = ProgressBar::new(rounds as u64);
-    if hidden || !std::io::stderr().is_terminal() {
-        pb.set_draw_target(ProgressDrawTarget::hidden());
-    } else {
-        pb.set_draw_target(ProgressDrawTarget::stderr());
-        if let Ok(style) =
-            ProgressStyle::with_template("{elapsed:>4} [{bar:30}] round {pos}/{len} {msg}")
-        {
-            pb.set_style(style.progress_chars("=> "));
-        }
-    }
-    pb
+    crate::progress::bar(rounds as u64, hidden)
 }
 
 /// The observer that drives the progress bar.
@@ -347,7 +335,7 @@ pub fn run(a: &MeshDenoiseArgs) -> crate::CliResult<()> {
         r.iterations
     );
     for p in &written {
-        eprintln!("wrote {p}");
+        crate::note!("wrote {p}");
     }
     Ok(())
 }

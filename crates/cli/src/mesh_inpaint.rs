@@ -216,7 +216,7 @@ pub fn run(a: &MeshInpaintArgs) -> crate::CliResult<()> {
         println!("worst normal error over the hole: plain filling {p:.2}°, AT {q:.2}°");
     }
     for p in &written {
-        eprintln!("wrote {p}");
+        crate::note!("wrote {p}");
     }
     Ok(())
 }

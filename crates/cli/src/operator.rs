@@ -126,7 +126,7 @@ pub fn run(a: &OperatorArgs) -> crate::CliResult<()> {
                 let extra =
                     json!({ "dual": "intrinsic-delaunay", "flips": flips, "mollify_delta": delta });
                 if !a.json {
-                    eprintln!(
+                    crate::note!(
                         "intrinsic Delaunay triangulation: {flips} flips, lengths mollified by {delta:e}"
                     );
                 }
@@ -270,7 +270,7 @@ fn write_operator<G: Geometry, N: Dimension>(
     if a.json {
         println!("{summary}");
     } else {
-        eprintln!(
+        crate::note!(
             "wrote {} ({} × {}, {} entries; rows: {}, columns: {})",
             out.display(),
             named.matrix.nrows(),

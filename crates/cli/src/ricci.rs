@@ -158,7 +158,7 @@ pub fn run(a: &RicciArgs) -> crate::CliResult<()> {
     };
     // validate first, so that a bad target is one line on stderr
     target_curvature(mesh, &cones, options.boundary)?;
-    eprintln!(
+    crate::note!(
         "input: {name} ({} vertices, {} faces), {} cones, scheme {:?}",
         mesh.num_vertices(),
         mesh.num_faces(),
@@ -167,9 +167,13 @@ pub fn run(a: &RicciArgs) -> crate::CliResult<()> {
     );
     let start = Instant::now();
     let result = ricci_flow(mesh, &lengths, &cones, &options, |e| {
-        eprintln!(
+        crate::note!(
             "iteration {:>2}: max |K − K̄| = {:.3e}, energy {:.12e}, step {}, flips {}",
-            e.iteration, e.max_curvature_error, e.energy, e.step, e.flips
+            e.iteration,
+            e.max_curvature_error,
+            e.energy,
+            e.step,
+            e.flips
         );
     });
     let seconds = start.elapsed().as_secs_f64();
@@ -203,7 +207,7 @@ pub fn run(a: &RicciArgs) -> crate::CliResult<()> {
     };
     let layout = flat.layout()?;
     layout.write_obj(&a.out, Some(surface.positions()))?;
-    eprintln!("wrote {}", a.out.display());
+    crate::note!("wrote {}", a.out.display());
     if let Some(png) = &a.png {
         // the layout as a flat mesh, one vertex per corner, faces coloured by mean u
         let positions: Vec<[f64; 3]> = layout.uv().iter().map(|q| [q[0], q[1], 0.0]).collect();
@@ -232,7 +236,7 @@ pub fn run(a: &RicciArgs) -> crate::CliResult<()> {
             .collect();
         let img = crate::render::render(&data, Some(&colors), &crate::render::Style::default());
         stokes_complex::raster::write_image(png, &img, 8)?;
-        eprintln!("wrote {}", png.display());
+        crate::note!("wrote {}", png.display());
     }
     if a.json {
         println!(

@@ -151,7 +151,7 @@ fn run_mesh(a: &SegmentArgs, path: &std::path::Path) -> crate::CliResult<()> {
     );
     println!("regions: {} (sizes {:?})", s.regions, s.sizes);
     for p in &written {
-        eprintln!("wrote {p}");
+        crate::note!("wrote {p}");
     }
     Ok(())
 }
@@ -266,7 +266,7 @@ pub fn run(a: &SegmentArgs) -> crate::CliResult<()> {
         println!("  lambda {}: {} regions", s["lambda"], s["regions"]);
     }
     for p in &written {
-        eprintln!("wrote {p}");
+        crate::note!("wrote {p}");
     }
     Ok(())
 }

@@ -106,7 +106,7 @@ pub fn run(a: &SpectrumArgs) -> crate::CliResult<()> {
     if let (Some(path), Some(mesh)) = (&a.png, &picture) {
         let img = draw(mesh, p, computed.kernel)?;
         stokes_complex::raster::write_image(path, &img, 8)?;
-        eprintln!("wrote {}", path.display());
+        crate::note!("wrote {}", path.display());
     }
     let worst = p.residuals.iter().copied().fold(0.0, f64::max);
     if a.json {

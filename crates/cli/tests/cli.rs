@@ -245,7 +245,22 @@ fn images_and_volumes() {
 
 #[test]
 fn every_subcommand_help_has_an_example() {
-    for sub in ["info", "convert", "operator"] {
+    for sub in [
+        "info",
+        "convert",
+        "operator",
+        "spectrum",
+        "denoise",
+        "segment",
+        "homology",
+        "harmonic",
+        "ricci",
+        "crossfield",
+        "features",
+        "mesh-denoise",
+        "mesh-inpaint",
+        "gallery",
+    ] {
         let out = stokes(&[sub, "--help"]);
         assert!(out.status.success());
         assert!(
@@ -868,4 +883,1146 @@ fn homology_of_the_klein_bottle_and_the_default_genus_two() {
     assert_eq!(v["boundary_loops"], 0);
     let help = stokes(&["homology", "--help"]);
     assert!(String::from_utf8_lossy(&help.stdout).contains("Example: stokes homology"));
+}
+
+fn read_dense(path: &Path) -> Vec<Vec<f64>> {
+    let (nr, nc, entries) = io::mtx::read_coordinate(&std::fs::read(path).unwrap()).unwrap();
+    let mut d = vec![vec![0.0; nc]; nr];
+    for (i, j, x) in entries {
+        d[i][j] += x;
+    }
+    d
+}
+
+#[test]
+fn operators_on_the_intrinsic_delaunay_triangulation() {
+    // a rhombus cut along its long diagonal (two 120° angles opposite it): one flip makes two
+    // equilateral triangles of side 2
+    let s = 3f64.sqrt();
+    let obj = tmp("rhombus.obj");
+    std::fs::write(
+        &obj,
+        format!(
+            "v {} 0 0\nv {s} 0 0\nv 0 1 0\nv 0 -1 0\nf 1 2 3\nf 2 1 4\n",
+            -s
+        ),
+    )
+    .unwrap();
+    let l_path = tmp("idt-L.mtx");
+    let v = json(&[
+        "operator",
+        "--mesh",
+        obj.to_str().unwrap(),
+        "--op",
+        "laplacian",
+        "--dual",
+        "intrinsic-delaunay",
+        "--out",
+        l_path.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(v["flips"], 1, "{v}");
+    assert_eq!(v["dual"], "intrinsic-delaunay");
+    assert_eq!(v["rows"], 4);
+    let l = read_dense(&l_path);
+    let c = 1.0 / s; // cot 60°
+    let want = [
+        [c, 0.0, -c / 2.0, -c / 2.0],
+        [0.0, c, -c / 2.0, -c / 2.0],
+        [-c / 2.0, -c / 2.0, 2.0 * c, -c],
+        [-c / 2.0, -c / 2.0, -c, 2.0 * c],
+    ];
+    for i in 0..4 {
+        for j in 0..4 {
+            assert!(
+                (l[i][j] - want[i][j]).abs() < 1e-12,
+                "L[{i}][{j}] = {}",
+                l[i][j]
+            );
+        }
+    }
+    // the plain cotangent Laplacian of the same mesh has a positive entry L[0][1] = 1/√3
+    let plain = tmp("plain-L.mtx");
+    json(&[
+        "operator",
+        "--mesh",
+        obj.to_str().unwrap(),
+        "--op",
+        "laplacian",
+        "--out",
+        plain.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!((read_dense(&plain)[0][1] - c).abs() < 1e-12);
+    // mass: a third of each equilateral triangle (area √3) per corner
+    let m_path = tmp("idt-M.mtx");
+    json(&[
+        "operator",
+        "--mesh",
+        obj.to_str().unwrap(),
+        "--op",
+        "mass",
+        "--dual",
+        "intrinsic-delaunay",
+        "--out",
+        m_path.to_str().unwrap(),
+        "--json",
+    ]);
+    let m = read_dense(&m_path);
+    for (i, want) in [s / 3.0, s / 3.0, 2.0 * s / 3.0, 2.0 * s / 3.0]
+        .iter()
+        .enumerate()
+    {
+        assert!((m[i][i] - want).abs() < 1e-12, "M[{i}] = {}", m[i][i]);
+    }
+    // edge-indexed operators are refused, naming the ones available
+    let err = fails(&[
+        "operator",
+        "--mesh",
+        obj.to_str().unwrap(),
+        "--op",
+        "d0",
+        "--dual",
+        "intrinsic-delaunay",
+        "--out",
+        m_path.to_str().unwrap(),
+    ]);
+    assert!(err.contains("vertex-indexed"), "{err}");
+    // a degenerate (flat) triangle: an error without mollification, fine with it
+    let flat = tmp("flat.obj");
+    std::fs::write(
+        &flat,
+        "v 0 0 0\nv 1 0 0\nv 2 0 0\nv 1 1 0\nf 1 2 4\nf 2 3 4\nf 1 3 2\n",
+    )
+    .unwrap();
+    let err = fails(&[
+        "operator",
+        "--mesh",
+        flat.to_str().unwrap(),
+        "--op",
+        "laplacian",
+        "--dual",
+        "intrinsic-delaunay",
+        "--out",
+        l_path.to_str().unwrap(),
+    ]);
+    assert!(err.contains("simplex 2"), "{err}");
+    let v = json(&[
+        "operator",
+        "--mesh",
+        flat.to_str().unwrap(),
+        "--op",
+        "laplacian",
+        "--dual",
+        "intrinsic-delaunay",
+        "--mollify",
+        "1e-3",
+        "--out",
+        l_path.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(v["mollify_delta"].as_f64().unwrap() > 0.0, "{v}");
+    for row in read_dense(&l_path) {
+        assert!(row.iter().sum::<f64>().abs() < 1e-12);
+    }
+    fails(&[
+        "operator",
+        "--builtin",
+        "sphere",
+        "--op",
+        "laplacian",
+        "--mollify",
+        "1e-3",
+        "--out",
+        l_path.to_str().unwrap(),
+    ]);
+}
+
+#[test]
+fn operators_with_weighted_duals() {
+    let zeros = tmp("zeros.txt");
+    std::fs::write(&zeros, "0\n".repeat(642)).unwrap();
+    let (a, b) = (tmp("w-star1.mtx"), tmp("c-star1.mtx"));
+    let v = json(&[
+        "operator",
+        "--builtin",
+        "sphere",
+        "--op",
+        "star1",
+        "--dual",
+        "weighted",
+        "--weights",
+        zeros.to_str().unwrap(),
+        "--out",
+        a.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(v["dual"], "weighted");
+    json(&[
+        "operator",
+        "--builtin",
+        "sphere",
+        "--op",
+        "star1",
+        "--out",
+        b.to_str().unwrap(),
+        "--json",
+    ]);
+    let (da, db) = (read_dense(&a), read_dense(&b));
+    for i in 0..da.len() {
+        assert!((da[i][i] - db[i][i]).abs() < 1e-14);
+    }
+    // a heavier vertex 0 (several numbers per line are fine) enlarges its dual cell
+    let heavy = tmp("heavy.txt");
+    std::fs::write(&heavy, format!("0.001 0\n{}", "0\n".repeat(640))).unwrap();
+    json(&[
+        "operator",
+        "--builtin",
+        "sphere",
+        "--op",
+        "mass",
+        "--dual",
+        "weighted",
+        "--weights",
+        heavy.to_str().unwrap(),
+        "--out",
+        a.to_str().unwrap(),
+        "--json",
+    ]);
+    json(&[
+        "operator",
+        "--builtin",
+        "sphere",
+        "--op",
+        "mass",
+        "--out",
+        b.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(read_dense(&a)[0][0] > read_dense(&b)[0][0]);
+    // bad weight files: the line is named; counts are checked
+    let bad = tmp("bad.txt");
+    std::fs::write(&bad, "0\n0\nzero\n").unwrap();
+    let args = |w: &Path| {
+        vec![
+            "operator".to_string(),
+            "--builtin".into(),
+            "sphere".into(),
+            "--op".into(),
+            "star1".into(),
+            "--dual".into(),
+            "weighted".into(),
+            "--weights".into(),
+            w.to_str().unwrap().into(),
+            "--out".into(),
+            a.to_str().unwrap().into(),
+        ]
+    };
+    let run = |w: &Path| {
+        let v = args(w);
+        fails(&v.iter().map(|s| s.as_str()).collect::<Vec<_>>())
+    };
+    assert!(run(&bad).contains("line 3"));
+    std::fs::write(&bad, "0\nnan\n").unwrap();
+    assert!(run(&bad).contains("line 2"));
+    std::fs::write(&bad, "0 0 0\n").unwrap();
+    assert!(run(&bad).contains("3 weights for 642 vertices"));
+    // --weights belongs to --dual weighted
+    fails(&[
+        "operator",
+        "--builtin",
+        "sphere",
+        "--op",
+        "star1",
+        "--dual",
+        "weighted",
+        "--out",
+        a.to_str().unwrap(),
+    ]);
+    fails(&[
+        "operator",
+        "--builtin",
+        "sphere",
+        "--op",
+        "star1",
+        "--weights",
+        zeros.to_str().unwrap(),
+        "--out",
+        a.to_str().unwrap(),
+    ]);
+}
+
+/// The `l` polylines of an OBJ file, 0-based, and its vertex count.
+fn obj_polylines(path: &Path) -> (usize, Vec<Vec<usize>>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let nv = text.lines().filter(|l| l.starts_with("v ")).count();
+    let lines = text
+        .lines()
+        .filter(|l| l.starts_with("l "))
+        .map(|l| {
+            l.split_whitespace()
+                .skip(1)
+                .map(|t| t.parse::<usize>().unwrap() - 1)
+                .collect()
+        })
+        .collect();
+    (nv, lines)
+}
+
+#[test]
+fn homology_generators_as_obj_polylines() {
+    // the default genus-2 surface: 4 closed loops over the mesh vertices
+    let out = tmp("genus2-loops.obj");
+    let v = json(&["homology", "--json", "--generators", out.to_str().unwrap()]);
+    assert_eq!(v["generators"], 4, "{v}");
+    assert_eq!(v["genus"], 2);
+    let (nv, loops) = obj_polylines(&out);
+    assert_eq!(nv, v["cells"][0].as_u64().unwrap() as usize);
+    assert_eq!(loops.len(), 4);
+    for l in &loops {
+        assert!(l.len() >= 4, "a loop of at least 3 edges");
+        assert_eq!(l.first(), l.last(), "closed polyline");
+        assert!(l.iter().all(|&i| i < nv));
+    }
+    // a written mesh file read back: the torus, Möbius strip and the annulus
+    for (name, count) in [("torus", 2), ("mobius", 1), ("annulus", 1), ("sphere", 0)] {
+        let out = tmp(&format!("{name}-loops.obj"));
+        let v = json(&[
+            "homology",
+            "--builtin",
+            name,
+            "--json",
+            "--generators",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(v["generators"], count, "{name}: {v}");
+        assert_eq!(obj_polylines(&out).1.len(), count);
+        let mesh = io::read_mesh(&out).unwrap();
+        assert_eq!(
+            mesh.positions.len(),
+            v["cells"][0].as_u64().unwrap() as usize
+        );
+    }
+    // text mode names the file
+    let out = tmp("torus-text.obj");
+    let o = stokes(&[
+        "homology",
+        "--builtin",
+        "torus",
+        "--generators",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success());
+    assert!(String::from_utf8_lossy(&o.stdout).contains("generators: 2 loops"));
+    // without --generators there is no such key
+    let v = json(&["homology", "--builtin", "torus", "--json"]);
+    assert!(v.get("generators").is_none());
+}
+
+#[test]
+fn homology_generators_refuse_non_surfaces_without_writing() {
+    let out = tmp("never-written.obj");
+    let _ = std::fs::remove_file(&out);
+    let err = fails(&[
+        "homology",
+        "--builtin",
+        "cube-tets",
+        "--generators",
+        out.to_str().unwrap(),
+    ]);
+    assert!(err.contains("surface"), "{err}");
+    let err = fails(&[
+        "homology",
+        "--builtin",
+        "voxel-ball",
+        "--generators",
+        out.to_str().unwrap(),
+    ]);
+    assert!(err.contains("surface"), "{err}");
+    assert!(!out.exists());
+    // a non-manifold mesh: two triangles sharing an edge with a third
+    let bad = tmp("fin.obj");
+    std::fs::write(
+        &bad,
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nf 1 2 3\nf 1 2 4\nf 1 2 5\n",
+    )
+    .unwrap();
+    let err = fails(&[
+        "homology",
+        "--mesh",
+        bad.to_str().unwrap(),
+        "--generators",
+        out.to_str().unwrap(),
+    ]);
+    assert!(err.contains("manifold"), "{err}");
+    assert!(!out.exists());
+}
+
+/// Writes a generated surface as OBJ for the `ricci` tests.
+fn ricci_mesh(name: &str, s: &stokes_complex::Embedded<stokes_complex::SurfaceMesh>) -> PathBuf {
+    let p = tmp(name);
+    io::write_mesh(&p, &io::MeshData::from_surface(s)).unwrap();
+    p
+}
+
+#[test]
+fn ricci_flattens_the_builtin_cube_sphere() {
+    let out = tmp("ricci-flat.obj");
+    let png = tmp("ricci-flat.png");
+    let v = json(&[
+        "ricci",
+        "--out",
+        out.to_str().unwrap(),
+        "--png",
+        png.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(v["converged"], true);
+    assert!(v["iterations"].as_u64().unwrap() <= 15);
+    assert!(v["max_curvature_error"].as_f64().unwrap() < 1e-10);
+    assert!(v["flips"].as_u64().is_some());
+    assert!(v["seconds"].as_f64().unwrap() >= 0.0);
+    assert_eq!(v["cones"], 8);
+    let text = std::fs::read_to_string(&out).unwrap();
+    let faces = v["faces"].as_u64().unwrap() as usize;
+    // the surface cut open along a spanning tree of faces is a disk: F + 2 texture vertices
+    assert_eq!(
+        text.lines().filter(|l| l.starts_with("vt ")).count(),
+        faces + 2
+    );
+    assert_eq!(text.lines().filter(|l| l.starts_with("f ")).count(), faces);
+    assert!(png.exists());
+    // one progress line per Newton iteration on stderr
+    let o = stokes(&["ricci", "--out", out.to_str().unwrap()]);
+    assert!(o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.lines().filter(|l| l.starts_with("iteration")).count() >= 2,
+        "{err}"
+    );
+    let help = stokes(&["ricci", "--help"]);
+    assert!(String::from_utf8_lossy(&help.stdout).contains("Example:"));
+}
+
+#[test]
+fn ricci_on_files_and_its_errors() {
+    let torus = ricci_mesh(
+        "ricci-torus.obj",
+        &stokes_complex::generators::torus(2.0, 0.7, 20, 10).unwrap(),
+    );
+    let sphere = ricci_mesh(
+        "ricci-sphere.obj",
+        &stokes_complex::generators::icosphere(2).unwrap(),
+    );
+    let out = tmp("ricci-out.obj");
+    let o = out.to_str().unwrap();
+    // a torus needs no cones; a pair of opposite cones by the --singularities alias
+    let v = json(&[
+        "ricci",
+        "--mesh",
+        torus.to_str().unwrap(),
+        "--out",
+        o,
+        "--json",
+    ]);
+    assert_eq!(v["converged"], true);
+    let v = json(&[
+        "ricci",
+        "--mesh",
+        torus.to_str().unwrap(),
+        "--singularities",
+        "0:1,105:-1",
+        "--out",
+        o,
+        "--json",
+    ]);
+    assert!(v["max_curvature_error"].as_f64().unwrap() < 1e-10);
+    // radians, and the inversive circle packing
+    let v = json(&[
+        "ricci",
+        "--mesh",
+        sphere.to_str().unwrap(),
+        "--angles",
+        "0:3.141592653589793,1:3.141592653589793,2:3.141592653589793,3:3.141592653589793",
+        "--scheme",
+        "inversive",
+        "--out",
+        o,
+        "--json",
+    ]);
+    assert_eq!(v["converged"], true);
+    // errors: one line each, with the numbers
+    let e = fails(&["ricci", "--mesh", sphere.to_str().unwrap(), "--out", o]);
+    assert!(e.contains("χ = 2"), "{e}");
+    let e = fails(&[
+        "ricci",
+        "--mesh",
+        torus.to_str().unwrap(),
+        "--cones",
+        "0:1",
+        "--out",
+        o,
+    ]);
+    assert!(e.contains("Gauss–Bonnet"), "{e}");
+    let e = fails(&[
+        "ricci",
+        "--mesh",
+        torus.to_str().unwrap(),
+        "--cones",
+        "99999:1,0:-1",
+        "--out",
+        o,
+    ]);
+    assert!(e.contains("99999"), "{e}");
+    let e = fails(&[
+        "ricci",
+        "--mesh",
+        torus.to_str().unwrap(),
+        "--cones",
+        "0;1",
+        "--out",
+        o,
+    ]);
+    assert!(e.contains("VERTEX:VALUE"), "{e}");
+    let e = fails(&[
+        "ricci",
+        "--mesh",
+        torus.to_str().unwrap(),
+        "--cones",
+        "0:4,1:-4",
+        "--out",
+        o,
+    ]);
+    assert!(e.contains("cone angle"), "{e}");
+}
+
+fn write_surface(name: &str, s: &stokes_complex::Embedded<stokes_complex::SurfaceMesh>) -> PathBuf {
+    let p = tmp(name);
+    io::write_mesh(&p, &io::MeshData::from_surface(s)).unwrap();
+    p
+}
+
+#[test]
+fn crossfield_smoothest_on_the_builtin_sphere_writes_ply_lines_and_png() {
+    let ply = tmp("cf-smooth.ply");
+    let obj = tmp("cf-arms.obj");
+    let png = tmp("cf.png");
+    let v = json(&[
+        "crossfield",
+        "--out",
+        ply.to_str().unwrap(),
+        "--lines",
+        obj.to_str().unwrap(),
+        "--png",
+        png.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(v["euler_characteristic"], 2);
+    assert_eq!(v["method"], "smoothest");
+    let sing = v["singularities"].as_array().unwrap();
+    let sum: i64 = sing.iter().map(|s| s["index"].as_i64().unwrap()).sum();
+    assert_eq!(sum, 8, "Poincaré–Hopf: Σ k = 4χ");
+    // the PLY carries a unit tangent vector per face and the indices per vertex
+    let m = io::read_mesh(&ply).unwrap();
+    let fx = m.face_attribute("field_x").unwrap();
+    let fy = m.face_attribute("field_y").unwrap();
+    let fz = m.face_attribute("field_z").unwrap();
+    assert_eq!(fx.len(), m.faces.len());
+    for f in 0..m.faces.len() {
+        let vs = m.faces.face(f);
+        let p = |i: usize| m.positions[vs[i] as usize];
+        let (a, b, c) = (p(0), p(1), p(2));
+        let u = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+        let w = [c[0] - a[0], c[1] - a[1], c[2] - a[2]];
+        let n = [
+            u[1] * w[2] - u[2] * w[1],
+            u[2] * w[0] - u[0] * w[2],
+            u[0] * w[1] - u[1] * w[0],
+        ];
+        let d = [fx[f], fy[f], fz[f]];
+        let len = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+        assert!((len - 1.0).abs() < 1e-9);
+        let nn = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+        assert!(((d[0] * n[0] + d[1] * n[1] + d[2] * n[2]) / nn).abs() < 1e-9);
+    }
+    let k = m.vertex_attribute("singularity_index").unwrap();
+    assert_eq!(k.iter().sum::<f64>(), 8.0);
+    assert_eq!(k.iter().filter(|&&x| x != 0.0).count(), sing.len());
+    // one segment per arm
+    let text = std::fs::read_to_string(&obj).unwrap();
+    assert_eq!(
+        text.lines().filter(|l| l.starts_with("l ")).count(),
+        4 * m.faces.len()
+    );
+    assert!(std::fs::metadata(&png).unwrap().len() > 1000);
+}
+
+#[test]
+fn crossfield_with_prescribed_singularities() {
+    let sphere = stokes_complex::generators::icosphere(3).unwrap();
+    let sp = write_surface("cf-sphere.obj", &sphere);
+    // the vertices nearest to the corners of a regular tetrahedron, index 2 (half turns)
+    let mut cones = Vec::new();
+    for d in [
+        [1.0, 1.0, 1.0],
+        [1.0, -1.0, -1.0],
+        [-1.0, 1.0, -1.0],
+        [-1.0, -1.0, 1.0],
+    ] {
+        let p = sphere.positions();
+        let v = (0..p.len())
+            .max_by(|&a, &b| {
+                let da: f64 = (0..3).map(|k| p[a][k] * d[k]).sum();
+                let db: f64 = (0..3).map(|k| p[b][k] * d[k]).sum();
+                da.total_cmp(&db)
+            })
+            .unwrap();
+        cones.push(v);
+    }
+    cones.sort();
+    let spec: Vec<String> = cones.iter().map(|v| format!("{v}:2")).collect();
+    let spec = spec.join(",");
+    for method in ["flat-metric", "trivial-connection"] {
+        let v = json(&[
+            "crossfield",
+            "--mesh",
+            sp.to_str().unwrap(),
+            "--singularities",
+            &spec,
+            "--method",
+            method,
+            "--out",
+            tmp("cf-pres.ply").to_str().unwrap(),
+            "--json",
+        ]);
+        let got: Vec<(u64, i64)> = v["singularities"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| (s["vertex"].as_u64().unwrap(), s["index"].as_i64().unwrap()))
+            .collect();
+        let want: Vec<(u64, i64)> = cones.iter().map(|&v| (v as u64, 2)).collect();
+        assert_eq!(got, want, "{method}");
+    }
+    // a torus with two singularities of opposite index (--cones is an alias)
+    let torus = stokes_complex::generators::torus(2.0, 0.7, 24, 12).unwrap();
+    let tp = write_surface("cf-torus.obj", &torus);
+    let v = json(&[
+        "crossfield",
+        "--mesh",
+        tp.to_str().unwrap(),
+        "--cones",
+        "41:1,182:-1",
+        "--method",
+        "trivial-connection",
+        "--png",
+        tmp("cf-torus.png").to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(v["euler_characteristic"], 0);
+    assert_eq!(v["singularities"][0]["vertex"], 41);
+    assert_eq!(v["singularities"][0]["index"], 1);
+    assert_eq!(v["singularities"][1]["vertex"], 182);
+    assert_eq!(v["singularities"][1]["index"], -1);
+    // errors: one line, with the numbers
+    let e = fails(&[
+        "crossfield",
+        "--mesh",
+        sp.to_str().unwrap(),
+        "--singularities",
+        "0:3",
+        "--json",
+    ]);
+    assert!(e.contains("sum to 3") && e.contains("= 8"), "{e}");
+    let e = fails(&["crossfield", "--singularities", "0;1"]);
+    assert!(e.contains("VERTEX:INDEX"), "{e}");
+    let e = fails(&["crossfield", "--singularities", "0:1", "--smoothest"]);
+    assert!(e.contains("exclude"), "{e}");
+    let e = fails(&["crossfield", "--singularities", "0:8", "--n", "2"]);
+    assert!(e.contains("trivial-connection"), "{e}");
+    let help = stokes(&["crossfield", "--help"]);
+    assert!(String::from_utf8_lossy(&help.stdout).contains("Example:"));
+}
+
+#[test]
+fn harmonic_bases_decompositions_and_periods() {
+    // the default: the built-in genus-2 surface, by cohomology, circumcentric
+    let v = json(&["harmonic", "--json"]);
+    assert_eq!(v["count"], 4);
+    assert_eq!(v["betti1"], 4);
+    assert_eq!(v["method"], "cohomology");
+    assert_eq!(v["star"], "circumcentric");
+    assert!(v["closed_residual"].as_f64().unwrap() < 1e-12);
+    assert!(v["coclosed_residual"].as_f64().unwrap() < 1e-9);
+    assert!(v["seconds"].as_f64().is_some());
+    // with boundary: the annulus has one, found from random forms (barycentric fallback)
+    let v = json(&["harmonic", "--builtin", "annulus", "--json"]);
+    assert_eq!(v["count"], 1);
+    assert_eq!(v["method"], "random");
+    assert_eq!(v["star"], "barycentric");
+    // the torus: period matrix with Im τ > 0, the basis written as PLY + edge values
+    let out = tmp("harmonic-torus.ply");
+    let png = tmp("harmonic-torus.png");
+    let v = json(&[
+        "harmonic",
+        "--builtin",
+        "torus",
+        "--holomorphic",
+        "--out",
+        out.to_str().unwrap(),
+        "--png",
+        png.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(v["count"], 2);
+    let tau = &v["period_matrix"];
+    assert!(tau["im"][0][0].as_f64().unwrap() > 0.0);
+    assert!(tau["symmetry_error"].as_f64().unwrap() < 1e-10);
+    let m = io::read_mesh(&out).unwrap();
+    assert_eq!(m.faces.len(), 1024);
+    for name in ["h0_x", "h0_y", "h0_z", "h1_x", "h1_y", "h1_z"] {
+        assert_eq!(
+            m.face_attribute(name).map(<[f64]>::len),
+            Some(1024),
+            "{name}"
+        );
+    }
+    let mut edges_file = out.as_os_str().to_os_string();
+    edges_file.push(".edges.txt");
+    let text = std::fs::read_to_string(PathBuf::from(edges_file)).unwrap();
+    let rows: Vec<&str> = text.lines().filter(|l| !l.starts_with('#')).collect();
+    assert_eq!(rows.len(), 1536);
+    assert_eq!(rows[0].split_whitespace().count(), 3 + 2);
+    assert!(png.exists());
+    // the Hodge decomposition of a given form: the parts' norms add up in squares
+    let form = tmp("harmonic-form.txt");
+    let values: Vec<String> = (0..1536)
+        .map(|e| format!("{}", ((e * 37) % 11) as f64 - 5.0))
+        .collect();
+    std::fs::write(&form, values.join("\n")).unwrap();
+    let v = json(&[
+        "harmonic",
+        "--builtin",
+        "torus",
+        "--hodge",
+        form.to_str().unwrap(),
+        "--json",
+    ]);
+    let h = &v["hodge"];
+    let n = |k: &str| h[k].as_f64().unwrap();
+    let sum = n("exact_norm").powi(2) + n("coexact_norm").powi(2) + n("harmonic_norm").powi(2);
+    assert!((sum - n("norm").powi(2)).abs() < 1e-9 * n("norm").powi(2));
+    assert!(n("orthogonality") < 1e-10);
+    // errors: a form of the wrong length, a non-number, --holomorphic with boundary, tets
+    std::fs::write(&form, "1 2 3").unwrap();
+    let e = fails(&[
+        "harmonic",
+        "--builtin",
+        "torus",
+        "--hodge",
+        form.to_str().unwrap(),
+    ]);
+    assert!(e.contains("1536 edges") && e.contains("3 values"), "{e}");
+    std::fs::write(&form, "1 2\nx").unwrap();
+    let e = fails(&[
+        "harmonic",
+        "--builtin",
+        "torus",
+        "--hodge",
+        form.to_str().unwrap(),
+    ]);
+    assert!(e.contains(":2:") && e.contains("'x'"), "{e}");
+    let e = fails(&["harmonic", "--builtin", "annulus", "--holomorphic"]);
+    assert!(e.contains("closed orientable"), "{e}");
+    fails(&["harmonic", "--builtin", "cube-tets"]);
+    let help = stokes(&["harmonic", "--help"]);
+    assert!(String::from_utf8_lossy(&help.stdout).contains("Example:"));
+}
+
+#[test]
+fn mesh_denoise_and_segment_on_the_noisy_cube() {
+    let (out1, out2, edges, labels) = (
+        tmp("md1.obj"),
+        tmp("md2.obj"),
+        tmp("md-v.ply"),
+        tmp("md-labels.ply"),
+    );
+    let v = json(&[
+        "mesh-denoise",
+        "--out",
+        out1.to_str().unwrap(),
+        "--edges",
+        edges.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(v["iterations"].as_u64().unwrap() >= 1, "{v}");
+    assert_eq!(v["faces"], 3072);
+    let a = io::read_mesh(&out1).unwrap();
+    assert_eq!(a.positions.len(), 1538);
+    let e = io::read_mesh(&edges).unwrap();
+    assert!(e.vertex_attribute("v").is_some() && e.face_colors.is_some());
+    // a second pass keeps the vertex count, the order and the faces; only positions move
+    let v2 = json(&[
+        "mesh-denoise",
+        "--mesh",
+        out1.to_str().unwrap(),
+        "--out",
+        out2.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(v2["iterations"].as_u64().unwrap() >= 1);
+    let b = io::read_mesh(&out2).unwrap();
+    assert_eq!(a.faces, b.faces);
+    assert_eq!(a.positions.len(), b.positions.len());
+    let h = v2["mean_edge_length"].as_f64().unwrap();
+    for (p, q) in a.positions.iter().zip(&b.positions) {
+        let d = ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt();
+        assert!(d < 0.5 * h, "a vertex moved {d} on an already smooth mesh");
+    }
+    // segmentation of the denoised cube: its six sides
+    let s = json(&[
+        "segment",
+        "--mesh",
+        out1.to_str().unwrap(),
+        "--out",
+        labels.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(s["regions"], 6, "{s}");
+    let l = io::read_mesh(&labels).unwrap();
+    let lab = l.face_attribute("label").unwrap();
+    assert_eq!(lab.len(), 3072);
+    assert_eq!(lab.iter().fold(0.0f64, |m, &x| m.max(x)), 5.0);
+    let e = fails(&[
+        "segment",
+        "--mesh",
+        out1.to_str().unwrap(),
+        "--out",
+        "x.png",
+    ]);
+    assert!(e.contains(".ply"), "{e}");
+    for cmd in ["mesh-denoise", "mesh-inpaint", "features", "segment"] {
+        let help = stokes(&[cmd, "--help"]);
+        assert!(
+            String::from_utf8_lossy(&help.stdout).contains("Example:"),
+            "{cmd}"
+        );
+    }
+}
+
+#[test]
+fn mesh_inpaint_restores_the_builtin_edge_and_checks_masks() {
+    let out = tmp("mi.obj");
+    let v = json(&["mesh-inpaint", "--out", out.to_str().unwrap(), "--json"]);
+    let w = &v["worst_normal_error_deg"];
+    assert!(w["at"].as_f64().unwrap() < 3.0, "{v}");
+    assert!(w["plain"].as_f64().unwrap() > 10.0, "{v}");
+    assert!(v["unknown_faces"].as_u64().unwrap() > 0);
+    // a user mask: errors name the line and the id
+    let mesh = tmp("mi-in.obj");
+    json(&[
+        "mesh-denoise",
+        "--out",
+        mesh.to_str().unwrap(),
+        "--iterations",
+        "1",
+        "--json",
+    ]);
+    let mask = tmp("mi-mask.txt");
+    std::fs::write(&mask, "# unknown faces\n3\n\n99999\n").unwrap();
+    let m = mesh.to_str().unwrap();
+    let e = fails(&[
+        "mesh-inpaint",
+        "--mesh",
+        m,
+        "--mask",
+        mask.to_str().unwrap(),
+    ]);
+    assert!(e.contains("line 4") && e.contains("99999"), "{e}");
+    std::fs::write(&mask, "3\nseven\n").unwrap();
+    let e = fails(&[
+        "mesh-inpaint",
+        "--mesh",
+        m,
+        "--mask",
+        mask.to_str().unwrap(),
+    ]);
+    assert!(e.contains("line 2") && e.contains("seven"), "{e}");
+    fails(&["mesh-inpaint", "--mesh", m]);
+    std::fs::write(&mask, "3\n4\n5\n").unwrap();
+    let v = json(&[
+        "mesh-inpaint",
+        "--mesh",
+        m,
+        "--mask",
+        mask.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(v["unknown_faces"], 3);
+    assert_eq!(io::read_mesh(&out).unwrap().positions.len(), 1538);
+}
+
+#[test]
+fn features_on_builtin_voxel_shapes() {
+    let (out, normals) = (tmp("features.ply"), tmp("features-n.ply"));
+    let v = json(&[
+        "features",
+        "--out",
+        out.to_str().unwrap(),
+        "--normals",
+        normals.to_str().unwrap(),
+        "--json",
+    ]);
+    let surfels = v["surfels"].as_u64().unwrap() as usize;
+    let feature = v["feature_surfels"].as_u64().unwrap() as usize;
+    assert!(feature > 0 && feature < surfels / 2, "{v}");
+    let m = io::read_mesh(&out).unwrap();
+    assert_eq!(m.faces.len(), surfels);
+    assert!(m.face_colors.is_some());
+    for k in ["nx", "ny", "nz", "v"] {
+        assert_eq!(m.face_attribute(k).unwrap().len(), surfels, "{k}");
+    }
+    assert!(io::read_mesh(&normals).unwrap().face_colors.is_some());
+    // a ball has no sharp feature
+    let b = json(&[
+        "features",
+        "--implicit",
+        "ball",
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(b["feature_surfels"], 0, "{b}");
+    let c = json(&[
+        "features",
+        "--implicit",
+        "cylinder",
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(c["feature_surfels"].as_u64().unwrap() > 0);
+    fails(&["features", "--out", "x.obj"]);
+    fails(&[
+        "features",
+        "--radius",
+        "0.2",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+}
+
+#[test]
+fn gallery_writes_every_picture_and_plot() {
+    let dir = tmp("gallery");
+    let out = stokes(&["gallery", "--small", "--out", dir.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    let printed: Vec<String> = String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .map(String::from)
+        .collect();
+    let pngs = [
+        "denoise-input.png",
+        "denoise-output.png",
+        "denoise-edges.png",
+        "segments.png",
+        "torus.png",
+        "klein-bottle.png",
+        "genus2.png",
+        "voxel-torus.png",
+        "torus-eigenfunctions.png",
+        "genus2-generators.png",
+        "harmonic-torus.png",
+        "crossfield-cube.png",
+        "crossfield-smoothest.png",
+        "ricci-layout.png",
+        "ricci-u.png",
+    ];
+    let svgs = [
+        "at-energy.svg",
+        "ricci-convergence.svg",
+        "poisson-convergence.svg",
+    ];
+    assert_eq!(printed.len(), pngs.len() + svgs.len(), "{printed:?}");
+    for name in pngs {
+        let p = dir.join(name);
+        assert!(
+            printed.contains(&p.display().to_string()),
+            "{name} not printed"
+        );
+        let bytes = std::fs::read(&p).unwrap();
+        assert!(bytes.starts_with(b"\x89PNG\r\n\x1a\n"), "{name}");
+        let img = stokes_complex::raster::read_image(&p).unwrap();
+        assert!(img.width() >= 48 && img.height() >= 48, "{name}");
+        // not a blank picture
+        let d = img.data();
+        let (lo, hi) = d
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                (a.min(v), b.max(v))
+            });
+        assert!(hi - lo > 0.2, "{name} is blank");
+    }
+    for name in svgs {
+        let p = dir.join(name);
+        assert!(
+            printed.contains(&p.display().to_string()),
+            "{name} not printed"
+        );
+        let text = std::fs::read_to_string(&p).unwrap();
+        assert!(
+            text.starts_with("<svg xmlns=\"http://www.w3.org/2000/svg\""),
+            "{name}"
+        );
+        assert!(text.trim_end().ends_with("</svg>"), "{name}");
+        assert_eq!(text.matches("<svg").count(), 1, "{name}");
+        assert!(text.contains("<polyline"), "{name}");
+    }
+    // the invariants the pictures show: the 8 cube-corner cones of index 1, the smoothest
+    // field's indices summing to 4χ = −8 on genus 2, b₁ = 2 harmonic forms on the torus and
+    // 2g = 4 generator loops on genus 2
+    assert!(
+        err.contains("cube sphere: 8 singularities (indices [1, 1, 1, 1, 1, 1, 1, 1])"),
+        "{err}"
+    );
+    assert!(err.contains("index sum -8 (4χ = -8)"), "{err}");
+    assert!(err.contains("2 forms"), "{err}");
+    assert!(err.contains("4 loops"), "{err}");
+    // the fitted Poisson rate is second order
+    let poisson = std::fs::read_to_string(dir.join("poisson-convergence.svg")).unwrap();
+    let rate: f64 = poisson
+        .split("max |u − z|, rate ")
+        .nth(1)
+        .and_then(|t| t.split('<').next())
+        .and_then(|t| t.parse().ok())
+        .expect("a rate in the legend");
+    assert!((1.5..2.6).contains(&rate), "rate {rate}");
+    let help = stokes(&["gallery", "--help"]);
+    assert!(String::from_utf8_lossy(&help.stdout).contains("Example:"));
+    // an output directory that is a file: one line naming it, nothing written
+    let file = tmp("gallery-not-a-dir");
+    std::fs::write(&file, b"x").unwrap();
+    let err = fails(&["gallery", "--small", "--out", file.to_str().unwrap()]);
+    assert!(err.contains("gallery-not-a-dir"), "{err}");
+}
+
+#[test]
+fn wedge_and_whitney_operators() {
+    let beta = tmp("beta.txt");
+    // the built-in sphere has 1920 edges
+    let values: Vec<String> = (0..1920)
+        .map(|i| format!("{}", (i % 5) as f64 - 2.0))
+        .collect();
+    std::fs::write(&beta, values.join("\n")).unwrap();
+    let out = tmp("wedge11.mtx");
+    let s = json(&[
+        "operator",
+        "--builtin",
+        "sphere",
+        "--op",
+        "wedge11",
+        "--form",
+        beta.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(
+        (s["rows"].as_u64(), s["columns"].as_u64()),
+        (Some(1280), Some(1920))
+    );
+    assert_eq!(s["row_cells"], "primal 2-cells");
+    let m = std::fs::read_to_string(&out).unwrap();
+    assert!(m.starts_with("%%MatrixMarket matrix coordinate real general"));
+    let out1 = tmp("whitney1.mtx");
+    let s = json(&[
+        "operator",
+        "--builtin",
+        "sphere",
+        "--op",
+        "whitney-mass1",
+        "--out",
+        out1.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(s["diagonal"], false);
+    // a wedge without its β, β of the wrong length, --form on an operator that takes none
+    assert!(
+        fails(&[
+            "operator",
+            "--builtin",
+            "sphere",
+            "--op",
+            "wedge11",
+            "--out",
+            out.to_str().unwrap()
+        ])
+        .contains("--form")
+    );
+    let short = tmp("short.txt");
+    std::fs::write(&short, "1 2 3").unwrap();
+    assert!(
+        fails(&[
+            "operator",
+            "--builtin",
+            "sphere",
+            "--op",
+            "wedge01",
+            "--form",
+            short.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .contains("3 form values for 1920 edges")
+    );
+    assert!(
+        fails(&[
+            "operator",
+            "--builtin",
+            "sphere",
+            "--op",
+            "d0",
+            "--form",
+            beta.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .contains("--form applies to")
+    );
+}
+
+#[test]
+fn exit_statuses_and_quiet() {
+    let out = tmp("flat-capped.obj");
+    // a numerical failure (the iteration cap) exits with 3, one line, no file left behind
+    let r = stokes(&[
+        "ricci",
+        "--out",
+        out.to_str().unwrap(),
+        "--max-iterations",
+        "1",
+        "--quiet",
+    ]);
+    assert_eq!(r.status.code(), Some(3));
+    let err = String::from_utf8_lossy(&r.stderr).to_string();
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(err.contains("did not converge"), "{err}");
+    assert!(!out.exists());
+    // usage errors are clap's status 2
+    assert_eq!(stokes(&["ricci", "--no-such-flag"]).status.code(), Some(2));
+    assert_eq!(stokes(&["no-such-command"]).status.code(), Some(2));
+    // bad input is 1
+    fails(&["info", "--mesh", "/no/such/file.obj"]);
+    // --quiet leaves stderr empty on success
+    let r = stokes(&["ricci", "--out", out.to_str().unwrap(), "--quiet"]);
+    assert!(r.status.success());
+    assert!(
+        r.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&r.stderr)
+    );
+    assert!(out.exists());
 }
