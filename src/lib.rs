@@ -23,3 +23,8 @@ pub use stokes_dec as dec;
 pub use stokes_fields as fields;
 pub use stokes_phasefield as phasefield;
 pub use stokes_topology as topology;
+
+/// The code blocks of README.md, compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
