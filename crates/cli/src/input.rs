@@ -18,7 +18,8 @@ pub struct InputArgs {
     #[arg(long, value_name = "FILE|DIR", group = "input")]
     pub volume: Option<PathBuf>,
     /// A built-in input (torus, sphere, klein-bottle, projective-plane, mobius, disk,
-    /// annulus, genus2, cube-tets, voxel-ball, voxel-torus); the default when no file is given is the torus.
+    /// annulus, genus2, cube-tets, voxel-ball, voxel-torus, noisy-cube, voxel-cube,
+    /// voxel-cylinder); each command's default input is named in its description.
     #[arg(long, value_name = "NAME", group = "input")]
     pub builtin: Option<String>,
     /// For volumes: voxels with a value above this threshold (0–255) are set.
