@@ -25,6 +25,29 @@
 //! let layout = flat.layout().unwrap(); // per-corner (u, v), the torus cut open
 //! assert_eq!(layout.uv().len(), 3 * flat.faces().len());
 //! ```
+//!
+//! ## Connections and cross fields ([`connection`], [`index`], [`direction`], [`trivial`], [`crossfield`])
+//!
+//! The Levi-Civita connection of any edge-length metric, transport and holonomy
+//! (counter-clockwise; around a vertex it is the angle defect), signed singularity indices
+//! in 1/n turns, the smoothest n-direction field (Knöppel et al. 2013), trivial connections
+//! (Crane, Desbrun, Schröder 2010) and the seed's flat-metric cross fields with prescribed
+//! singularities Σλ = 4χ:
+//!
+//! ```
+//! use stokes_complex::generators;
+//! use stokes_fields::{Connection, Singularity};
+//! use stokes_fields::crossfield::flat_metric_cross_field;
+//! use stokes_fields::ricci::RicciOptions;
+//! let torus = generators::torus(2.0, 0.8, 32, 16).unwrap();
+//! let conn = Connection::from_embedding(&torus).unwrap();
+//! // a torus with two singularities of opposite index (the seed's showcase)
+//! let cones = [Singularity { vertex: 0, index: 1 }, Singularity { vertex: 264, index: -1 }];
+//! let cross = flat_metric_cross_field(&conn, &cones, &RicciOptions::default()).unwrap();
+//! let found = cross.field.singularities(&conn).unwrap();
+//! assert_eq!(found.len(), 2);
+//! assert_eq!(found.iter().map(|s| s.index).sum::<i32>(), 0); // 4χ = 0
+//! ```
 
 pub mod connection;
 pub mod crossfield;
