@@ -7,8 +7,10 @@
 //! The Smith normal form is computed by sparse elimination: ±1 pivots are taken first (the
 //! sparsest column, then the sparsest row, to limit fill), each eliminated with integer
 //! column operations; only the small block left when no unit pivot remains goes through a
-//! dense Smith normal form. All arithmetic is checked: an overflow is reported as
-//! [`TopologyError::Overflow`], never wrapped.
+//! dense Smith normal form. All arithmetic is checked: the dense stage falls back to big
+//! integers (`num-bigint`) where `i64` overflows; an overflow in the sparse stage is reported
+//! as [`TopologyError::Overflow`], never wrapped. Integer chains generating Hₖ in every
+//! degree (free and torsion) come from [`homology_generators_all`] ([`chains`]).
 //!
 //! ```
 //! use stokes_complex::generators;
@@ -20,6 +22,7 @@
 
 #![warn(missing_docs)]
 
+pub mod chains;
 pub mod cohomology;
 pub mod cut;
 pub mod cycles;
@@ -28,6 +31,7 @@ pub mod hodge;
 pub mod holomorphic;
 mod snf;
 
+pub use chains::{HomologyBasis, HomologyGenerator, SparseChain, homology_generators_all};
 pub use cut::{CutGraph, CutMesh, cut_graph, cut_graph_through, cut_mesh};
 pub use cycles::{
     EdgePath, TreeCotree, cycle_coordinates, dual_cocycle, fundamental_group_generators,
@@ -35,6 +39,8 @@ pub use cycles::{
     shortest_homology_basis, shortest_loops_at, shortest_tree_cotree, tree_cotree, tree_cotree_at,
 };
 pub use snf::{SmithForm, smith_form};
+#[doc(hidden)]
+pub use snf::{dense_invariant_factors_bigint, dense_invariant_factors_i64};
 use stokes_complex::{CellComplex, ComplexError, Incidence};
 
 /// Errors of the homology computations.
@@ -200,8 +206,9 @@ fn reduce(b: &Incidence, degree: usize) -> Result<SmithForm, TopologyError> {
 /// The integral homology of `c` in every degree 0..=dim: Betti numbers and torsion.
 ///
 /// # Errors
-/// [`TopologyError::Overflow`] if an intermediate entry leaves the 64-bit range (never met on
-/// boundary matrices of manifolds in practice; reported rather than wrapped), and
+/// [`TopologyError::Overflow`] if an entry leaves the 64-bit range in the sparse elimination
+/// or a torsion coefficient exceeds `u64` (the dense Smith normal form redoes an `i64`
+/// overflow over big integers; never met on boundary matrices of manifolds in practice), and
 /// [`TopologyError::Complex`] if the complex fails to give one of its boundary operators.
 pub fn homology<C: CellComplex + ?Sized>(c: &C) -> Result<Homology, TopologyError> {
     let n = c.dim();
