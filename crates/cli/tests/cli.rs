@@ -2026,3 +2026,38 @@ fn exit_statuses_and_quiet() {
     );
     assert!(out.exists());
 }
+
+#[test]
+fn homology_chains_of_the_klein_bottle() {
+    let out = tmp("klein-chains.json");
+    let s = json(&[
+        "homology",
+        "--builtin",
+        "klein-bottle",
+        "--chains",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(s["torsion"], serde_json::json!([[], [2], []]));
+    let chains: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let orders: Vec<u64> = chains["degrees"][1]["generators"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|g| g["order"].as_u64().unwrap())
+        .collect();
+    assert_eq!(orders, vec![0, 2]); // one free class, one of order 2
+    // the order-2 class comes with σ, ∂σ = 2γ: a non-empty 2-chain
+    assert!(
+        !chains["degrees"][1]["generators"][1]["bounding"]
+            .as_array()
+            .unwrap()
+            .is_empty()
+    );
+    assert!(
+        chains["degrees"][2]["generators"]
+            .as_array()
+            .unwrap()
+            .is_empty()
+    );
+}
