@@ -19,6 +19,27 @@
 //! assert_eq!(h.betti, vec![1, 1, 0]);
 //! assert_eq!(h.torsion, vec![vec![], vec![2], vec![]]); // H₁ = Z ⊕ Z/2
 //! ```
+//!
+//! On surfaces: tree-cotree and shortest homology generators and π₁ loops ([`cycles`]), the
+//! cut graph and cut mesh ([`cut`]), cohomology by slicing with the period matrix and the
+//! dual basis ([`cohomology`]); on any calculus: the Hodge decomposition ω = dη + δΩ + h
+//! ([`hodge`]), harmonic bases ([`harmonic`]) and holomorphic forms with the Riemann period
+//! matrix ([`holomorphic`]) — seed 000 and the Helmholtz–Hodge part of seed 001.
+//!
+//! ```
+//! use stokes_complex::generators;
+//! use stokes_dec::{Calculus, Dim2};
+//! use stokes_topology::cohomology::{dual_basis, period_matrix};
+//! use stokes_topology::harmonic::harmonic_basis_from_cohomology;
+//! let torus = generators::torus(2.0, 0.7, 24, 12).unwrap();
+//! let calc = Calculus::<_, Dim2>::new(&torus).unwrap();
+//! let (slicing, harmonic) = harmonic_basis_from_cohomology(&calc, torus.complex()).unwrap();
+//! assert_eq!(harmonic.forms.len(), 2);           // 2g harmonic forms, dh = 0 and δh = 0
+//! // the basis dual to the generators: ∫_{γᵢ} ω̃ⱼ = δᵢⱼ
+//! let dual = dual_basis(&slicing.loops, &harmonic.forms).unwrap();
+//! let p = period_matrix(&slicing.loops, &dual).unwrap();
+//! assert!((p[0][0] - 1.0).abs() < 1e-12 && p[0][1].abs() < 1e-12);
+//! ```
 
 #![warn(missing_docs)]
 
