@@ -282,7 +282,7 @@ pub fn run(a: &CrossfieldArgs) -> crate::CliResult<()> {
     let (surface, name) = match &a.mesh {
         Some(p) => (read_mesh(p)?.to_surface()?, p.display().to_string()),
         None => (
-            crate::builtin::cube_sphere(12)?.0,
+            stokes_complex::generators::cube_sphere(12)?.0,
             "built-in cube sphere".to_string(),
         ),
     };

@@ -4,7 +4,7 @@
 //! The pictures and what each shows are listed on docs/gallery.md.
 
 use crate::plot::{Plot, Scale, Series, fitted_rate};
-use crate::render::{Mark, Style, render, render_marked, viridis};
+use crate::render::{Mark, PALE, Style, loop_marks, render, render_marked, viridis};
 use clap::Args;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -38,17 +38,6 @@ pub struct GalleryArgs {
     #[arg(long)]
     small: bool,
 }
-
-/// Colours of the loops, dots and glyphs.
-const LOOP_COLORS: [[f64; 3]; 6] = [
-    [0.84, 0.15, 0.16],
-    [0.17, 0.63, 0.17],
-    [0.12, 0.47, 0.71],
-    [1.0, 0.5, 0.05],
-    [0.58, 0.40, 0.74],
-    [0.09, 0.75, 0.81],
-];
-const PALE: [f64; 3] = [0.86, 0.86, 0.84];
 
 struct Gallery {
     dir: PathBuf,
@@ -351,23 +340,6 @@ fn vstack(images: &[Image]) -> crate::CliResult<Image> {
     Ok(Image::new(w, h, 3, rgb)?)
 }
 
-fn polyline_marks(
-    positions: &[[f64; 3]],
-    vertices: &[usize],
-    color: [f64; 3],
-    width: f64,
-) -> Vec<Mark> {
-    vertices
-        .windows(2)
-        .map(|p| Mark::Segment {
-            a: positions[p[0]],
-            b: positions[p[1]],
-            color,
-            width,
-        })
-        .collect()
-}
-
 /// Gallery item 2: The homology generators of the genus-2 surface (tree–cotree loops) as
 /// coloured curves.
 fn generators_picture(g: &mut Gallery) -> crate::CliResult<()> {
@@ -386,18 +358,8 @@ fn generators_picture(g: &mut Gallery) -> crate::CliResult<()> {
     let mesh = MeshData::from_surface(&s);
     let colors = vec![PALE; mesh.faces.len()];
     let width = if g.small { 2.0 } else { 3.5 };
-    let marks: Vec<Mark> = loops
-        .iter()
-        .enumerate()
-        .flat_map(|(k, l)| {
-            polyline_marks(
-                s.positions(),
-                &l.vertices,
-                LOOP_COLORS[k % LOOP_COLORS.len()],
-                width,
-            )
-        })
-        .collect();
+    let vertex_loops: Vec<&[usize]> = loops.iter().map(|l| l.vertices.as_slice()).collect();
+    let marks = loop_marks(s.positions(), &vertex_loops, width);
     g.png_cropped(
         "genus2-generators.png",
         &render_marked(&mesh, Some(&colors), &g.large_style(), &marks),
@@ -577,7 +539,7 @@ fn cross_marks(
 /// method, and the smoothest cross field of the genus-2 surface.
 fn cross_fields(g: &mut Gallery) -> crate::CliResult<()> {
     g.progress("cross fields: flat-metric on the cube sphere, smoothest on genus 2");
-    let (s, corners) = crate::builtin::cube_sphere(if g.small { 4 } else { 8 })?;
+    let (s, corners) = stokes_complex::generators::cube_sphere(if g.small { 4 } else { 8 })?;
     let conn = Connection::from_embedding(&s)?;
     let cones: Vec<Singularity> = corners
         .iter()
@@ -648,7 +610,7 @@ fn flow(
 /// torus.
 fn ricci(g: &mut Gallery) -> crate::CliResult<()> {
     g.progress("Ricci flow: cube sphere to 8 cones, torus to flat");
-    let (s, corners) = crate::builtin::cube_sphere(if g.small { 4 } else { 12 })?;
+    let (s, corners) = stokes_complex::generators::cube_sphere(if g.small { 4 } else { 12 })?;
     let cones: Vec<Cone> = corners.iter().map(|&v| Cone::quarter_turns(v, 1)).collect();
     let (flat, cube_history) = flow(&s, &cones)?;
     crate::note!(

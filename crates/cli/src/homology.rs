@@ -26,6 +26,10 @@ pub struct HomologyArgs {
     /// (its order t and a (k+1)-chain σ with ∂σ = t·γ), each as [cell, coefficient] pairs.
     #[arg(long, value_name = "FILE.json")]
     chains: Option<PathBuf>,
+    /// Draw the surface with its homology generators (tree-cotree loops) as coloured curves
+    /// to this PNG (surface meshes).
+    #[arg(long, value_name = "FILE.png")]
+    png: Option<PathBuf>,
 }
 
 /// Writes the generators of every degree as JSON (`stokes homology --chains`).
@@ -82,6 +86,24 @@ fn write_generators(
     Ok(())
 }
 
+/// Draws the mesh, pale, with the loops as coloured curves.
+fn draw_generators(
+    mesh: &stokes_complex::io::MeshData,
+    loops: &[EdgePath],
+    path: &std::path::Path,
+) -> crate::CliResult<()> {
+    use crate::render::{PALE, Style, loop_marks, render_marked};
+    let style = Style::default();
+    let width = 2.5 * style.width as f64 / 800.0;
+    let vertex_loops: Vec<&[usize]> = loops.iter().map(|l| l.vertices.as_slice()).collect();
+    let marks = loop_marks(&mesh.positions, &vertex_loops, width.max(1.5));
+    let colors = vec![PALE; mesh.faces.len()];
+    let img = render_marked(mesh, Some(&colors), &style, &marks);
+    stokes_complex::raster::write_image(path, &img, 8)?;
+    crate::note!("wrote {} ({} loops drawn)", path.display(), loops.len());
+    Ok(())
+}
+
 /// The report for one complex.
 fn report<C: CellComplex>(
     c: &C,
@@ -131,20 +153,27 @@ pub fn run(a: &HomologyArgs) -> crate::CliResult<()> {
     let mut generators = None;
     let (name, mut m) = match args.load()? {
         Input::Mesh(mesh, name) if !mesh.tets.is_empty() => {
-            if a.generators.is_some() {
-                return Err("--generators needs a surface mesh, not a tetrahedral one".into());
+            if a.generators.is_some() || a.png.is_some() {
+                return Err(
+                    "--generators and --png need a surface mesh, not a tetrahedral one".into(),
+                );
             }
             (name, report(&mesh.to_simplicial()?, a.chains.as_ref())?)
         }
         Input::Mesh(mesh, name) => {
-            if let Some(path) = &a.generators {
+            if a.generators.is_some() || a.png.is_some() {
                 let surface = SurfaceMesh::new(mesh.positions.len(), &mesh.faces)
-                    .map_err(|e| format!("--generators needs a manifold surface: {e}"))?;
+                    .map_err(|e| format!("--generators and --png need a manifold surface: {e}"))?;
                 let loops = stokes_topology::homology_generators(&surface)?;
-                stokes_complex::io::write_atomic(path, |w| {
-                    write_generators(w, &mesh.positions, &loops)
-                })?;
-                generators = Some((loops.len(), path.display().to_string()));
+                if let Some(path) = &a.generators {
+                    stokes_complex::io::write_atomic(path, |w| {
+                        write_generators(w, &mesh.positions, &loops)
+                    })?;
+                    generators = Some((loops.len(), path.display().to_string()));
+                }
+                if let Some(path) = &a.png {
+                    draw_generators(&mesh, &loops, path)?;
+                }
             }
             (
                 name,
@@ -154,8 +183,10 @@ pub fn run(a: &HomologyArgs) -> crate::CliResult<()> {
                 )?,
             )
         }
-        _ if a.generators.is_some() => {
-            return Err("--generators needs a surface mesh (--mesh or a built-in surface)".into());
+        _ if a.generators.is_some() || a.png.is_some() => {
+            return Err(
+                "--generators and --png need a surface mesh (--mesh or a built-in surface)".into(),
+            );
         }
         Input::Image(img, name) => (name, report(&img.grid(1.0)?, a.chains.as_ref())?),
         Input::Volume(vol, name) => {

@@ -488,3 +488,44 @@ pub fn render_marked(
     }
     Image::new(w, h, 3, rgb).expect("valid size")
 }
+
+/// Distinct colours for curves drawn on a surface (loops, generators), cycled.
+pub const LOOP_COLORS: [[f64; 3]; 6] = [
+    [0.84, 0.15, 0.16],
+    [0.17, 0.63, 0.17],
+    [0.12, 0.47, 0.71],
+    [1.0, 0.5, 0.05],
+    [0.58, 0.40, 0.74],
+    [0.09, 0.75, 0.81],
+];
+
+/// The pale face colour under drawn curves.
+pub const PALE: [f64; 3] = [0.86, 0.86, 0.84];
+
+/// The segments of a polyline through `vertices` (indices into `positions`).
+pub fn polyline_marks(
+    positions: &[[f64; 3]],
+    vertices: &[usize],
+    color: [f64; 3],
+    width: f64,
+) -> Vec<Mark> {
+    vertices
+        .windows(2)
+        .map(|p| Mark::Segment {
+            a: positions[p[0]],
+            b: positions[p[1]],
+            color,
+            width,
+        })
+        .collect()
+}
+
+/// Vertex loops (e.g. homology generators) as polylines in [`LOOP_COLORS`], loop `k` in
+/// colour `k mod 6`.
+pub fn loop_marks(positions: &[[f64; 3]], loops: &[&[usize]], width: f64) -> Vec<Mark> {
+    loops
+        .iter()
+        .enumerate()
+        .flat_map(|(k, l)| polyline_marks(positions, l, LOOP_COLORS[k % LOOP_COLORS.len()], width))
+        .collect()
+}

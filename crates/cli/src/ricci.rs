@@ -113,7 +113,7 @@ pub fn run(a: &RicciArgs) -> crate::CliResult<()> {
             Vec::new(),
         ),
         None => {
-            let (s, corners) = crate::builtin::cube_sphere(12)?;
+            let (s, corners) = stokes_complex::generators::cube_sphere(12)?;
             let cones = corners.iter().map(|&v| Cone::quarter_turns(v, 1)).collect();
             (s, "built-in cube sphere".to_string(), cones)
         }

@@ -2061,3 +2061,28 @@ fn homology_chains_of_the_klein_bottle() {
             .is_empty()
     );
 }
+
+#[test]
+fn homology_draws_its_generators() {
+    let png = tmp("generators.png");
+    let out = stokes(&["homology", "--png", png.to_str().unwrap(), "--quiet"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let bytes = std::fs::read(&png).unwrap();
+    assert!(bytes.starts_with(b"\x89PNG\r\n\x1a\n"));
+    let bad = tmp("tets.png");
+    assert!(
+        fails(&[
+            "homology",
+            "--builtin",
+            "cube-tets",
+            "--png",
+            bad.to_str().unwrap()
+        ])
+        .contains("surface")
+    );
+    assert!(!bad.exists());
+}
