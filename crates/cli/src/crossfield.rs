@@ -67,32 +67,17 @@ pub struct CrossfieldArgs {
 /// Parses "V:k,V:k".
 fn parse_singularities(s: &str) -> crate::CliResult<Vec<Singularity>> {
     let mut out = Vec::new();
-    for (i, item) in s
-        .split(',')
-        .map(str::trim)
-        .filter(|t| !t.is_empty())
-        .enumerate()
-    {
-        let Some((v, k)) = item.split_once(':') else {
-            return Err(format!(
-                "--singularities: item {} '{item}' is not VERTEX:INDEX",
-                i + 1
-            )
-            .into());
-        };
-        let vertex: usize = v.trim().parse().map_err(|_| {
+    for it in crate::ricci::vertex_items(s, "singularities", "INDEX")? {
+        let index: i32 = it.value.trim().parse().map_err(|_| {
             format!(
-                "--singularities: item {} '{item}': bad vertex id '{v}'",
-                i + 1
+                "--singularities: item {} '{}': the index '{}' is not an integer (1/n turns)",
+                it.number, it.item, it.value
             )
         })?;
-        let index: i32 = k.trim().parse().map_err(|_| {
-            format!(
-                "--singularities: item {} '{item}': the index '{k}' is not an integer (1/n turns)",
-                i + 1
-            )
-        })?;
-        out.push(Singularity { vertex, index });
+        out.push(Singularity {
+            vertex: it.vertex,
+            index,
+        });
     }
     if out.is_empty() {
         return Err("--singularities: no VERTEX:INDEX pair given".into());

@@ -36,7 +36,9 @@ pub enum SolverArg {
     Direct,
 }
 
-fn list(s: &str) -> Result<f64, String> {
+/// Parses one number of a comma-separated option list (clap `value_parser` of the AT
+/// commands), naming the offending text on error.
+pub(crate) fn number(s: &str) -> Result<f64, String> {
     s.trim()
         .parse::<f64>()
         .map_err(|e| format!("'{s}' is not a number: {e}"))
@@ -68,10 +70,10 @@ pub struct AtArgs {
     pub alpha: f64,
     /// Discontinuity cost λ (larger: fewer, longer edges), or a decreasing list for a scale
     /// space (each λ runs the whole ε schedule from the previous result).
-    #[arg(long, value_delimiter = ',', value_parser = list, default_values_t = [DEFAULT_LAMBDA], value_name = "L[,L...]", allow_negative_numbers = true)]
+    #[arg(long, value_delimiter = ',', value_parser = number, default_values_t = [DEFAULT_LAMBDA], value_name = "L[,L...]", allow_negative_numbers = true)]
     pub lambda: Vec<f64>,
     /// The ε schedule, in pixels.
-    #[arg(long, value_delimiter = ',', value_parser = list, default_values_t = [2.0, 1.0, 0.5, 0.25], value_name = "E,E,...", allow_negative_numbers = true)]
+    #[arg(long, value_delimiter = ',', value_parser = number, default_values_t = [2.0, 1.0, 0.5, 0.25], value_name = "E,E,...", allow_negative_numbers = true)]
     pub eps: Vec<f64>,
     /// Where u and v live.
     #[arg(long, value_enum, default_value_t = VariantArg::U2v0)]

@@ -21,12 +21,6 @@ pub enum ImplicitArg {
     Ball,
 }
 
-fn number(s: &str) -> Result<f64, String> {
-    s.trim()
-        .parse::<f64>()
-        .map_err(|e| format!("'{s}' is not a number: {e}"))
-}
-
 /// Arguments of `stokes features`.
 #[derive(Args, Debug)]
 pub struct FeaturesArgs {
@@ -67,7 +61,7 @@ pub struct FeaturesArgs {
     )]
     pub lambda: f64,
     /// The ε schedule, in voxels.
-    #[arg(long, value_delimiter = ',', value_parser = number, default_values_t = [4.0, 2.0, 1.0], value_name = "E,E,...", allow_negative_numbers = true)]
+    #[arg(long, value_delimiter = ',', value_parser = crate::denoise::number, default_values_t = [4.0, 2.0, 1.0], value_name = "E,E,...", allow_negative_numbers = true)]
     pub eps: Vec<f64>,
     /// Where to write the surface as PLY: faces (surfels) coloured by v (viridis, dark on
     /// features), face properties nx, ny, nz (regularised normal) and v, vertex property v.

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 use stokes_complex::io::{Attribute, IoError, MeshData};
 use stokes_complex::{CellComplex, Embedded, SurfaceMesh};
-use stokes_dec::{Barycentric, Calculus, D1, Dim2, Form, Primal};
+use stokes_dec::{Barycentric, Calculus, D1, Dim2, Dim3, Form, Primal};
 use stokes_topology::cohomology::CohomologyBasis;
 use stokes_topology::harmonic::{
     HarmonicBasis, harmonic_basis_from_cohomology, random_harmonic_basis,
@@ -226,6 +226,65 @@ fn edges_path(out: &Path) -> PathBuf {
     PathBuf::from(s)
 }
 
+/// The harmonic basis of a pixel set, a voxel set or a tetrahedral mesh (random-form
+/// algorithm: harmonic parts of random 1-forms, with the calculus's circumcentric or cubical
+/// stars): the report only — `--out`, `--png`, `--holomorphic` and `--hodge` are for surface
+/// meshes.
+fn grid_report<G: stokes_dec::Geometry, N: stokes_dec::Dimension>(
+    c: G,
+    name: String,
+    kind: &str,
+    a: &HarmonicArgs,
+) -> crate::CliResult<()>
+where
+    stokes_dec::D0: stokes_dec::InDim<N>,
+    D1: stokes_dec::InDim<N>,
+    stokes_dec::D2: stokes_dec::InDim<N>,
+{
+    if a.out.is_some() || a.png.is_some() || a.holomorphic || a.hodge.is_some() {
+        return Err(format!(
+            "--out, --png, --holomorphic and --hodge need a surface mesh, not a {kind}"
+        )
+        .into());
+    }
+    let start = Instant::now();
+    let b1 = stokes_topology::homology(&c)?.betti[1];
+    // circumcentric first; where its stars degenerate (right angles: Kuhn tetrahedra), the
+    // barycentric dual, whose stars are positive
+    let circumcentric = Calculus::<&G, N>::new(&c)?;
+    let (basis, star) = match random_harmonic_basis(&circumcentric, b1, a.seed) {
+        Ok(b) => (b, circumcentric.dual_name().to_string()),
+        Err(e) => {
+            let barycentric = Calculus::<&G, N>::with_dual(&c, Barycentric)?;
+            let b = random_harmonic_basis(&barycentric, b1, a.seed)?;
+            crate::note!("circumcentric dual failed ({e}); used the barycentric dual");
+            (b, barycentric.dual_name().to_string())
+        }
+    };
+    let report = json!({
+        "input": name,
+        "kind": kind,
+        "count": basis.forms.len(),
+        "betti1": b1,
+        "method": "random",
+        "star": star,
+        "closed_residual": basis.closed_residual,
+        "coclosed_residual": basis.coclosed_residual,
+        "seconds": start.elapsed().as_secs_f64(),
+    });
+    if a.json {
+        println!("{report}");
+    } else {
+        println!(
+            "{name} ({kind}): {} harmonic 1-forms (b₁ = {b1}), closed residual {:.1e}, co-closed residual {:.1e}",
+            basis.forms.len(),
+            basis.closed_residual,
+            basis.coclosed_residual
+        );
+    }
+    Ok(())
+}
+
 /// Runs the command.
 pub fn run(a: &HarmonicArgs) -> crate::CliResult<()> {
     let mut input = a.input.clone();
@@ -236,14 +295,30 @@ pub fn run(a: &HarmonicArgs) -> crate::CliResult<()> {
     {
         input.builtin = Some("genus2".into());
     }
-    let (mesh, name) =
-        match input.load()? {
-            Input::Mesh(m, name) if m.tets.is_empty() => (m, name),
-            _ => return Err(
-                "stokes harmonic needs a surface mesh (a triangle mesh file or a built-in surface)"
-                    .into(),
-            ),
-        };
+    let (mesh, name) = match input.load()? {
+        Input::Mesh(m, name) if m.tets.is_empty() => (m, name),
+        Input::Image(img, name) => {
+            // the pixels brighter than the threshold, as a planar cubical complex
+            let mask: Vec<bool> = (0..img.width() * img.height())
+                .map(|i| {
+                    img.get(i % img.width(), i / img.width(), 0) * 255.0 > input.threshold as f64
+                })
+                .collect();
+            let c = stokes_complex::CubicalComplex::from_mask(
+                &[img.width(), img.height()],
+                &mask,
+                1.0,
+            )?;
+            return grid_report::<_, Dim2>(c, name, "pixel set", a);
+        }
+        Input::Volume(vol, name) => {
+            let c = vol.threshold(input.threshold).to_cubical(vol.spacing)?;
+            return grid_report::<_, Dim3>(c, name, "voxel set", a);
+        }
+        Input::Mesh(m, name) => {
+            return grid_report::<_, Dim3>(m.to_simplicial()?, name, "tetrahedral mesh", a);
+        }
+    };
     let surface = mesh.to_surface()?;
     let closed = surface.boundary_facets().is_empty() && surface.complex().is_orientable();
     if a.holomorphic && (!closed || a.random) {

@@ -22,7 +22,8 @@ pub struct InputArgs {
     /// voxel-cylinder); each command's default input is named in its description.
     #[arg(long, value_name = "NAME", group = "input")]
     pub builtin: Option<String>,
-    /// For volumes: voxels with a value above this threshold (0–255) are set.
+    /// For volumes (and images where a command reads them as a pixel set): cells with a
+    /// value above this threshold (0–255) are set.
     #[arg(long, default_value_t = 0)]
     pub threshold: u8,
 }

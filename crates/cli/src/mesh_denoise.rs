@@ -20,12 +20,6 @@ pub enum DualArg {
     Circumcentric,
 }
 
-fn number(s: &str) -> Result<f64, String> {
-    s.trim()
-        .parse::<f64>()
-        .map_err(|e| format!("'{s}' is not a number: {e}"))
-}
-
 /// The AT options on meshes, lengths in units of the mean edge length.
 #[derive(Args, Debug, Clone)]
 pub struct MeshAtArgs {
@@ -46,7 +40,7 @@ pub struct MeshAtArgs {
     )]
     pub lambda: f64,
     /// The ε schedule of the first round, in mean edge lengths.
-    #[arg(long, value_delimiter = ',', value_parser = number, default_values_t = [2.0, 1.0, 0.5, 0.25], value_name = "E,E,...", allow_negative_numbers = true)]
+    #[arg(long, value_delimiter = ',', value_parser = crate::denoise::number, default_values_t = [2.0, 1.0, 0.5, 0.25], value_name = "E,E,...", allow_negative_numbers = true)]
     pub eps: Vec<f64>,
     /// At most this many rounds (normals → AT → positions).
     #[arg(long, default_value_t = 8, value_name = "N")]
@@ -268,15 +262,52 @@ pub(crate) fn rounds_json(r: &MeshRestoration) -> Value {
     )
 }
 
+/// Checks the optional `--edges` (PLY) and `--png` outputs of the mesh commands before any
+/// work is done.
+pub(crate) fn check_v_outputs(edges: Option<&Path>, png: Option<&Path>) -> crate::CliResult<()> {
+    if let Some(p) = edges {
+        check_ext(p, "ply")?;
+    }
+    if let Some(p) = png {
+        check_ext(p, "png")?;
+    }
+    Ok(())
+}
+
+/// Writes the optional `--edges` PLY (v per vertex and per face, [`v_mesh`]) and `--png`
+/// drawing ([`draw`] of `out`, the restored mesh) of restoration `r` of `data`, in that
+/// order, appending each path written to `written`.
+pub(crate) fn write_v_outputs(
+    edges: Option<&Path>,
+    png: Option<&Path>,
+    data: &MeshData,
+    out: &MeshData,
+    r: &MeshRestoration,
+    written: &mut Vec<String>,
+) -> crate::CliResult<()> {
+    if let Some(p) = edges {
+        io::write_mesh(p, &v_mesh(data, r))?;
+        written.push(p.display().to_string());
+    }
+    if let Some(p) = png {
+        draw(p, out, &r.face_v)?;
+        written.push(p.display().to_string());
+    }
+    Ok(())
+}
+
+/// Prints the JSON object `o` with the AT parameters of `at` merged in, on one line.
+pub(crate) fn print_with_at(mut o: Value, at: &MeshAtArgs) {
+    if let (Some(o), Value::Object(p)) = (o.as_object_mut(), at.json()) {
+        o.extend(p);
+    }
+    println!("{o}");
+}
+
 /// Runs the command.
 pub fn run(a: &MeshDenoiseArgs) -> crate::CliResult<()> {
     check_mesh_output(&a.out)?;
-    if let Some(p) = &a.edges {
-        check_ext(p, "ply")?;
-    }
-    if let Some(p) = &a.png {
-        check_ext(p, "png")?;
-    }
+    check_v_outputs(a.edges.as_deref(), a.png.as_deref())?;
     let input = load_mesh(a.mesh.as_deref(), "noisy-cube")?;
     let options = a.at.options();
     let pb = progress(options.outer_iterations, a.json);
@@ -289,18 +320,18 @@ pub fn run(a: &MeshDenoiseArgs) -> crate::CliResult<()> {
     let mut written = Vec::new();
     io::write_mesh(&a.out, &out)?;
     written.push(a.out.display().to_string());
-    if let Some(p) = &a.edges {
-        io::write_mesh(p, &v_mesh(&input.data, &r))?;
-        written.push(p.display().to_string());
-    }
-    if let Some(p) = &a.png {
-        draw(p, &out, &r.face_v)?;
-        written.push(p.display().to_string());
-    }
+    write_v_outputs(
+        a.edges.as_deref(),
+        a.png.as_deref(),
+        &input.data,
+        &out,
+        &r,
+        &mut written,
+    )?;
     let change = normal_change(&input.surface, input.surface.positions(), &r.positions)?;
     let sharp = r.face_v.iter().filter(|&&v| v < 0.5).count();
     if a.json {
-        let mut o = json!({
+        let o = json!({
             "input": input.name,
             "vertices": input.data.positions.len(),
             "faces": input.data.faces.len(),
@@ -313,10 +344,7 @@ pub fn run(a: &MeshDenoiseArgs) -> crate::CliResult<()> {
             "out": a.out.display().to_string(),
             "written": written,
         });
-        if let (Some(o), Value::Object(p)) = (o.as_object_mut(), a.at.json()) {
-            o.extend(p);
-        }
-        println!("{o}");
+        print_with_at(o, &a.at);
         return Ok(());
     }
     println!(

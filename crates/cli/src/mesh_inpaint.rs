@@ -2,11 +2,11 @@
 //! Ambrosio–Tortorelli model (α = 0 on the masked faces), against plain hole filling.
 
 use crate::mesh_denoise::{
-    MeshAtArgs, check_ext, check_mesh_output, draw, load_mesh, observer, progress, rounds_json,
-    v_mesh, with_positions,
+    MeshAtArgs, check_mesh_output, check_v_outputs, load_mesh, observer, print_with_at, progress,
+    rounds_json, with_positions, write_v_outputs,
 };
 use clap::Args;
-use serde_json::{Value, json};
+use serde_json::json;
 use std::path::{Path, PathBuf};
 use stokes_complex::io;
 use stokes_phasefield::mesh;
@@ -126,12 +126,7 @@ pub fn run(a: &MeshInpaintArgs) -> crate::CliResult<()> {
     if let Some(p) = &a.plain {
         check_mesh_output(p)?;
     }
-    if let Some(p) = &a.edges {
-        check_ext(p, "ply")?;
-    }
-    if let Some(p) = &a.png {
-        check_ext(p, "png")?;
-    }
+    check_v_outputs(a.edges.as_deref(), a.png.as_deref())?;
     let (input, mask, truth) = match (&a.mesh, &a.mask) {
         (None, None) => {
             let (i, m, t) = builtin_problem()?;
@@ -161,14 +156,14 @@ pub fn run(a: &MeshInpaintArgs) -> crate::CliResult<()> {
         io::write_mesh(p, &with_positions(&input.data, &plain))?;
         written.push(p.display().to_string());
     }
-    if let Some(p) = &a.edges {
-        io::write_mesh(p, &v_mesh(&input.data, &r))?;
-        written.push(p.display().to_string());
-    }
-    if let Some(p) = &a.png {
-        draw(p, &out, &r.face_v)?;
-        written.push(p.display().to_string());
-    }
+    write_v_outputs(
+        a.edges.as_deref(),
+        a.png.as_deref(),
+        &input.data,
+        &out,
+        &r,
+        &mut written,
+    )?;
     // against the truth (built-in only): the worst normal error over the hole
     let errors = match &truth {
         Some(truth) => {
@@ -185,7 +180,7 @@ pub fn run(a: &MeshInpaintArgs) -> crate::CliResult<()> {
         None => None,
     };
     if a.json {
-        let mut o = json!({
+        let o = json!({
             "input": input.name,
             "vertices": input.data.positions.len(),
             "faces": input.data.faces.len(),
@@ -198,10 +193,7 @@ pub fn run(a: &MeshInpaintArgs) -> crate::CliResult<()> {
             "out": a.out.display().to_string(),
             "written": written,
         });
-        if let (Some(o), Value::Object(p)) = (o.as_object_mut(), a.at.json()) {
-            o.extend(p);
-        }
-        println!("{o}");
+        print_with_at(o, &a.at);
         return Ok(());
     }
     println!(

@@ -74,8 +74,22 @@ pub struct RicciArgs {
     json: bool,
 }
 
-/// Parses "V:x,V:x" with `scale` applied to x.
-fn parse_cones(s: &str, scale: f64, what: &str) -> crate::CliResult<Vec<Cone>> {
+/// One `VERTEX:VALUE` item of a vertex list option: its 1-based position, the item, the
+/// vertex id and the value text (not yet parsed).
+pub(crate) struct VertexItem<'a> {
+    pub number: usize,
+    pub item: &'a str,
+    pub vertex: usize,
+    pub value: &'a str,
+}
+
+/// Splits the option `--what` "V:x,V:x" (blank items skipped) into its items, with an error
+/// naming the item for one that is not `VERTEX:<value_name>` or has a bad vertex id.
+pub(crate) fn vertex_items<'a>(
+    s: &'a str,
+    what: &str,
+    value_name: &str,
+) -> crate::CliResult<Vec<VertexItem<'a>>> {
     let mut out = Vec::new();
     for (i, item) in s
         .split(',')
@@ -84,19 +98,43 @@ fn parse_cones(s: &str, scale: f64, what: &str) -> crate::CliResult<Vec<Cone>> {
         .enumerate()
     {
         let Some((v, x)) = item.split_once(':') else {
-            return Err(format!("--{what}: item {} '{item}' is not VERTEX:VALUE", i + 1).into());
+            return Err(format!(
+                "--{what}: item {} '{item}' is not VERTEX:{value_name}",
+                i + 1
+            )
+            .into());
         };
         let vertex: usize = v
             .trim()
             .parse()
             .map_err(|_| format!("--{what}: item {} '{item}': bad vertex id '{v}'", i + 1))?;
+        out.push(VertexItem {
+            number: i + 1,
+            item,
+            vertex,
+            value: x,
+        });
+    }
+    Ok(out)
+}
+
+/// Parses "V:x,V:x" with `scale` applied to x.
+fn parse_cones(s: &str, scale: f64, what: &str) -> crate::CliResult<Vec<Cone>> {
+    let mut out = Vec::new();
+    for VertexItem {
+        number,
+        item,
+        vertex,
+        value: x,
+    } in vertex_items(s, what, "VALUE")?
+    {
         let value: f64 = x
             .trim()
             .parse()
-            .map_err(|_| format!("--{what}: item {} '{item}': bad value '{x}'", i + 1))?;
+            .map_err(|_| format!("--{what}: item {number} '{item}': bad value '{x}'"))?;
         if !value.is_finite() {
             return Err(
-                format!("--{what}: item {} '{item}': the value is not finite", i + 1).into(),
+                format!("--{what}: item {number} '{item}': the value is not finite").into(),
             );
         }
         out.push(Cone::radians(vertex, value * scale));

@@ -1634,7 +1634,10 @@ fn harmonic_bases_decompositions_and_periods() {
     assert!(e.contains(":2:") && e.contains("'x'"), "{e}");
     let e = fails(&["harmonic", "--builtin", "annulus", "--holomorphic"]);
     assert!(e.contains("closed orientable"), "{e}");
-    fails(&["harmonic", "--builtin", "cube-tets"]);
+    // a solid cube has no harmonic 1-forms; surface-only flags are refused on it
+    let s = json(&["harmonic", "--builtin", "cube-tets", "--json", "--quiet"]);
+    assert_eq!(s["count"].as_u64(), Some(0));
+    fails(&["harmonic", "--builtin", "cube-tets", "--holomorphic"]);
     let help = stokes(&["harmonic", "--help"]);
     assert!(String::from_utf8_lossy(&help.stdout).contains("Example:"));
 }
@@ -2085,4 +2088,52 @@ fn homology_draws_its_generators() {
         .contains("surface")
     );
     assert!(!bad.exists());
+}
+
+#[test]
+fn harmonic_forms_of_voxel_and_pixel_sets() {
+    let s = json(&["harmonic", "--builtin", "voxel-torus", "--json", "--quiet"]);
+    assert_eq!(
+        (s["count"].as_u64(), s["betti1"].as_u64()),
+        (Some(1), Some(1))
+    );
+    assert!(s["closed_residual"].as_f64().unwrap() < 1e-10);
+    assert!(s["coclosed_residual"].as_f64().unwrap() < 1e-9);
+    // a white ring on black: the pixels above the threshold form an annulus, b₁ = 1
+    let n = 24;
+    let data: Vec<f64> = (0..n * n)
+        .map(|i| {
+            let (x, y) = ((i % n) as f64 - 11.5, (i / n) as f64 - 11.5);
+            let r = (x * x + y * y).sqrt();
+            if (4.0..10.0).contains(&r) { 1.0 } else { 0.0 }
+        })
+        .collect();
+    let png = tmp("ring.png");
+    stokes_complex::raster::write_image(
+        &png,
+        &stokes_complex::Image::new(n, n, 1, data).unwrap(),
+        8,
+    )
+    .unwrap();
+    let s = json(&[
+        "harmonic",
+        "--image",
+        png.to_str().unwrap(),
+        "--threshold",
+        "128",
+        "--json",
+    ]);
+    assert_eq!(s["count"].as_u64(), Some(1));
+    assert_eq!(s["kind"], "pixel set");
+    let out = tmp("no.ply");
+    assert!(
+        fails(&[
+            "harmonic",
+            "--builtin",
+            "voxel-torus",
+            "--out",
+            out.to_str().unwrap()
+        ])
+        .contains("surface mesh")
+    );
 }
