@@ -67,7 +67,8 @@ pub struct CrossfieldArgs {
 /// Parses "V:k,V:k".
 fn parse_singularities(s: &str) -> crate::CliResult<Vec<Singularity>> {
     let mut out = Vec::new();
-    for it in crate::ricci::vertex_items(s, "singularities", "INDEX")? {
+    for it in crate::ricci::vertex_items(s, "singularities", "INDEX") {
+        let it = it?;
         let index: i32 = it.value.trim().parse().map_err(|_| {
             format!(
                 "--singularities: item {} '{}': the index '{}' is not an integer (1/n turns)",

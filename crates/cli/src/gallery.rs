@@ -266,20 +266,7 @@ fn eigenfunctions(small: bool) -> crate::CliResult<Image> {
                 continue;
             }
             let phi = pairs.vector(j);
-            let (lo, hi) = phi
-                .iter()
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
-                    (a.min(v), b.max(v))
-                });
-            let span = if hi > lo { hi - lo } else { 1.0 };
-            let colors: Vec<[f64; 3]> = mesh
-                .faces
-                .iter()
-                .map(|f| {
-                    let mean = f.iter().map(|&v| phi[v as usize]).sum::<f64>() / f.len() as f64;
-                    viridis((mean - lo) / span)
-                })
-                .collect();
+            let colors = crate::render::vertex_function_colors(&mesh, phi);
             tiles.push(render(&mesh, Some(&colors), &tile));
         }
         if !tiles.is_empty() {

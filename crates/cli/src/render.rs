@@ -50,97 +50,7 @@ fn unit(a: V3) -> V3 {
 /// Renders the faces of `mesh` (a surface; tetrahedral meshes draw their boundary faces if
 /// given as faces) with one colour per face (RGB in [0, 1]); `None` paints them all blue.
 pub fn render(mesh: &MeshData, face_colors: Option<&[[f64; 3]]>, style: &Style) -> Image {
-    let (w, h) = (style.width, style.height);
-    let mut rgb = vec![1.0f64; w * h * 3];
-    let mut depth = vec![f64::INFINITY; w * h];
-    let p = &mesh.positions;
-    if p.is_empty() || mesh.faces.is_empty() {
-        return Image::new(w, h, 3, rgb).expect("valid size");
-    }
-    // camera: a three-quarter view of the bounding box
-    let mut lo = [f64::INFINITY; 3];
-    let mut hi = [f64::NEG_INFINITY; 3];
-    for q in mesh.faces.indices().iter().map(|&v| p[v as usize]) {
-        for a in 0..3 {
-            lo[a] = lo[a].min(q[a]);
-            hi[a] = hi[a].max(q[a]);
-        }
-    }
-    let center = [
-        0.5 * (lo[0] + hi[0]),
-        0.5 * (lo[1] + hi[1]),
-        0.5 * (lo[2] + hi[2]),
-    ];
-    let radius = (0.5 * dot(sub(hi, lo), sub(hi, lo)).sqrt()).max(1e-12);
-    let flat = hi[2] - lo[2] < 1e-9 * radius;
-    let view_dir = if flat {
-        [0.0, 0.0, 1.0]
-    } else {
-        unit([0.9, -1.4, 1.0])
-    };
-    let up0 = if flat {
-        [0.0, 1.0, 0.0]
-    } else {
-        [0.0, 0.0, 1.0]
-    };
-    let right = unit(cross(up0, view_dir));
-    let up = cross(view_dir, right);
-    let dist = 3.2 * radius;
-    let eye = [
-        center[0] + dist * view_dir[0],
-        center[1] + dist * view_dir[1],
-        center[2] + dist * view_dir[2],
-    ];
-    let focal = 0.5 * w.min(h) as f64 / (radius / dist.max(1e-12) * 0.95);
-    let project = |q: V3| -> V3 {
-        let d = sub(q, eye);
-        let z = -dot(d, view_dir);
-        let s = focal / z.max(1e-12);
-        [
-            0.5 * w as f64 + s * dot(d, right),
-            0.5 * h as f64 - s * dot(d, up),
-            z,
-        ]
-    };
-    let light = unit([
-        0.3 * right[0] + 0.5 * up[0] + view_dir[0],
-        0.3 * right[1] + 0.5 * up[1] + view_dir[1],
-        0.3 * right[2] + 0.5 * up[2] + view_dir[2],
-    ]);
-    let screen: Vec<V3> = p.iter().map(|&q| project(q)).collect();
-    let edge_px = 0.9;
-    for (f, face) in mesh.faces.iter().enumerate() {
-        let base = face_colors
-            .and_then(|c| c.get(f).copied())
-            .unwrap_or([0.35, 0.55, 0.85]);
-        // normal of the polygon (Newell) for shading, two-sided
-        let mut n = [0.0; 3];
-        for i in 0..face.len() {
-            let (a, b) = (p[face[i] as usize], p[face[(i + 1) % face.len()] as usize]);
-            n[0] += (a[1] - b[1]) * (a[2] + b[2]);
-            n[1] += (a[2] - b[2]) * (a[0] + b[0]);
-            n[2] += (a[0] - b[0]) * (a[1] + b[1]);
-        }
-        let shade = 0.3 + 0.7 * dot(unit(n), light).abs();
-        let color = base.map(|c| (c * shade).min(1.0));
-        for t in 1..face.len() - 1 {
-            let tri = [face[0], face[t], face[t + 1]].map(|v| screen[v as usize]);
-            // which triangle edges are polygon edges: (0,1) if t == 1, (1,2) always, (2,0) if last
-            let real = [t == 1, true, t + 2 == face.len()];
-            raster_triangle(
-                &tri,
-                real,
-                color,
-                edge_px,
-                style.edges,
-                w,
-                h,
-                &mut rgb,
-                &mut depth,
-            );
-        }
-    }
-    Image::new(w, h, 3, rgb).expect("valid size")
+    render_marked(mesh, face_colors, style, &[])
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -363,8 +273,9 @@ impl Camera {
     }
 }
 
-/// Renders `mesh` exactly as [`render`] does (same camera, shading and edges), then draws
-/// `marks` over it: segments with a depth test against the surface (a tolerance of 1 % of
+/// Renders `mesh` as [`render`] does (the `Camera` framing, two-sided Lambert shading of
+/// each polygon's Newell normal, edges on top; a blank picture for a mesh without faces or
+/// with a face index out of range), then draws `marks` over it: segments with a depth test against the surface (a tolerance of 1 % of
 /// the bounding radius, so that curves lying on the surface stay visible), then dots on top.
 pub fn render_marked(
     mesh: &MeshData,
@@ -487,6 +398,25 @@ pub fn render_marked(
         }
     }
     Image::new(w, h, 3, rgb).expect("valid size")
+}
+
+/// One colour per face for the vertex function `phi` (one value per vertex of `mesh`): the
+/// [`viridis`] colour of the face's vertex mean, the range [min φ, max φ] mapped to [0, 1]
+/// (a constant φ maps to its offset from the minimum, i.e. 0).
+pub(crate) fn vertex_function_colors(mesh: &MeshData, phi: &[f64]) -> Vec<[f64; 3]> {
+    let (lo, hi) = phi
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
+    let span = if hi > lo { hi - lo } else { 1.0 };
+    mesh.faces
+        .iter()
+        .map(|f| {
+            let mean = f.iter().map(|&v| phi[v as usize]).sum::<f64>() / f.len() as f64;
+            viridis((mean - lo) / span)
+        })
+        .collect()
 }
 
 /// Distinct colours for curves drawn on a surface (loops, generators), cycled.

@@ -83,51 +83,49 @@ pub(crate) struct VertexItem<'a> {
     pub value: &'a str,
 }
 
-/// Splits the option `--what` "V:x,V:x" (blank items skipped) into its items, with an error
-/// naming the item for one that is not `VERTEX:<value_name>` or has a bad vertex id.
+/// Splits the option `--what` "V:x,V:x" (blank items skipped) into its items, lazily and in
+/// order, with an error naming the item for one that is not `VERTEX:<value_name>` or has a
+/// bad vertex id.
 pub(crate) fn vertex_items<'a>(
     s: &'a str,
-    what: &str,
-    value_name: &str,
-) -> crate::CliResult<Vec<VertexItem<'a>>> {
-    let mut out = Vec::new();
-    for (i, item) in s
-        .split(',')
+    what: &'a str,
+    value_name: &'a str,
+) -> impl Iterator<Item = crate::CliResult<VertexItem<'a>>> + 'a {
+    s.split(',')
         .map(str::trim)
         .filter(|t| !t.is_empty())
         .enumerate()
-    {
-        let Some((v, x)) = item.split_once(':') else {
-            return Err(format!(
-                "--{what}: item {} '{item}' is not VERTEX:{value_name}",
-                i + 1
-            )
-            .into());
-        };
-        let vertex: usize = v
-            .trim()
-            .parse()
-            .map_err(|_| format!("--{what}: item {} '{item}': bad vertex id '{v}'", i + 1))?;
-        out.push(VertexItem {
-            number: i + 1,
-            item,
-            vertex,
-            value: x,
-        });
-    }
-    Ok(out)
+        .map(move |(i, item)| {
+            let Some((v, x)) = item.split_once(':') else {
+                return Err(format!(
+                    "--{what}: item {} '{item}' is not VERTEX:{value_name}",
+                    i + 1
+                )
+                .into());
+            };
+            let vertex: usize = v
+                .trim()
+                .parse()
+                .map_err(|_| format!("--{what}: item {} '{item}': bad vertex id '{v}'", i + 1))?;
+            Ok(VertexItem {
+                number: i + 1,
+                item,
+                vertex,
+                value: x,
+            })
+        })
 }
 
 /// Parses "V:x,V:x" with `scale` applied to x.
 fn parse_cones(s: &str, scale: f64, what: &str) -> crate::CliResult<Vec<Cone>> {
     let mut out = Vec::new();
-    for VertexItem {
-        number,
-        item,
-        vertex,
-        value: x,
-    } in vertex_items(s, what, "VALUE")?
-    {
+    for it in vertex_items(s, what, "VALUE") {
+        let VertexItem {
+            number,
+            item,
+            vertex,
+            value: x,
+        } = it?;
         let value: f64 = x
             .trim()
             .parse()

@@ -294,20 +294,7 @@ fn draw(mesh: &MeshData, p: &EigenPairs, kernel: usize) -> crate::CliResult<Imag
     let mut rgb = vec![1.0f64; cols * w * rows * h * 3];
     for (t, &j) in shown.iter().enumerate() {
         let phi = p.vector(j);
-        let (lo, hi) = phi
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
-                (a.min(v), b.max(v))
-            });
-        let span = if hi > lo { hi - lo } else { 1.0 };
-        let colors: Vec<[f64; 3]> = mesh
-            .faces
-            .iter()
-            .map(|f| {
-                let mean = f.iter().map(|&v| phi[v as usize]).sum::<f64>() / f.len() as f64;
-                crate::render::viridis((mean - lo) / span)
-            })
-            .collect();
+        let colors = crate::render::vertex_function_colors(mesh, phi);
         let tile = crate::render::render(mesh, Some(&colors), &style);
         let (ox, oy) = ((t % 4) * w, (t / 4) * h);
         let data = tile.data();

@@ -3,6 +3,7 @@
 
 use crate::DecError;
 use crate::geometry::{Geometry, local_simplex};
+use crate::weighted::weighted_circumcenter;
 use stokes_complex::CellShape;
 
 /// Primal volumes |σ| and dual volumes |⋆σ| of every cell, by degree.
@@ -76,16 +77,16 @@ pub struct Barycentric;
 #[derive(Clone, Copy, Debug, Default)]
 pub struct MixedVoronoi;
 
-type V = [f64; 3];
-fn sub(a: V, b: V) -> V {
+pub(crate) type V = [f64; 3];
+pub(crate) fn sub(a: V, b: V) -> V {
     [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
 }
-fn dot(a: V, b: V) -> f64 {
+pub(crate) fn dot(a: V, b: V) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
 /// det of a small symmetric Gram matrix (size ≤ 3).
-fn det(g: &[[f64; 3]; 3], m: usize) -> f64 {
+pub(crate) fn det(g: &[[f64; 3]; 3], m: usize) -> f64 {
     match m {
         0 => 1.0,
         1 => g[0][0],
@@ -98,7 +99,7 @@ fn det(g: &[[f64; 3]; 3], m: usize) -> f64 {
     }
 }
 
-fn factorial(m: usize) -> f64 {
+pub(crate) fn factorial(m: usize) -> f64 {
     (1..=m).map(|i| i as f64).product()
 }
 
@@ -197,14 +198,21 @@ fn orthonormal(vs: &[V]) -> Vec<V> {
     out
 }
 
+/// The centre placed in every face of a top simplex by [`simplicial_volumes`].
 #[derive(Clone, Copy, PartialEq)]
-enum Center {
+pub(crate) enum Center<'a> {
     Circum,
     Bary,
+    /// The weighted circumcentre ([`weighted_circumcenter`]) of the vertex weights, one per
+    /// vertex; a face without one is [`DecError::InvalidMetric`] for its top simplex.
+    Weighted(&'a [f64]),
 }
 
-/// Primal and dual volumes of a simplicial complex with circumcentric or barycentric duals.
-fn simplicial_volumes(g: &dyn Geometry, center: Center) -> Result<Volumes, DecError> {
+/// Primal and dual volumes of a simplicial complex with circumcentric, barycentric or
+/// weighted-circumcentric duals, by the flag sum: the circumcentric kinds (plain and
+/// weighted) sum signed products of centre-to-centre heights along the flags, the
+/// barycentric kind the volumes of the flag simplices.
+pub(crate) fn simplicial_volumes(g: &dyn Geometry, center: Center) -> Result<Volumes, DecError> {
     let n = g.dim();
     let mut primal: Vec<Vec<f64>> = (0..=n).map(|k| vec![f64::NAN; g.num_cells(k)]).collect();
     let mut dual: Vec<Vec<f64>> = (0..=n).map(|k| vec![0.0; g.num_cells(k)]).collect();
@@ -212,19 +220,22 @@ fn simplicial_volumes(g: &dyn Geometry, center: Center) -> Result<Volumes, DecEr
     let full = (1usize << (n + 1)) - 1;
     for t in 0..g.num_cells(n) {
         let ls = local_simplex(g, n, t)?;
-        let centers: Vec<V> = (0..=full)
-            .map(|m| {
-                if m == 0 {
-                    [0.0; 3]
-                } else {
-                    let p = face_points(&ls.coords, m);
-                    match center {
-                        Center::Circum => circumcenter(&p),
-                        Center::Bary => barycenter(&p),
-                    }
+        let mut centers: Vec<V> = vec![[0.0; 3]; full + 1];
+        for (m, c) in centers.iter_mut().enumerate().skip(1) {
+            let p = face_points(&ls.coords, m);
+            *c = match center {
+                Center::Circum => circumcenter(&p),
+                Center::Bary => barycenter(&p),
+                Center::Weighted(w) => {
+                    let ws: Vec<f64> = (0..=n)
+                        .filter(|i| m >> i & 1 == 1)
+                        .map(|i| w[ls.face_index[1 << i]])
+                        .collect();
+                    weighted_circumcenter(&p, &ws)
+                        .ok_or(DecError::InvalidMetric { simplex: t, dim: n })?
                 }
-            })
-            .collect();
+            };
+        }
         for m in 1..=full {
             let k = (m as u32).count_ones() as usize - 1;
             if k > 0 {
@@ -240,7 +251,7 @@ fn simplicial_volumes(g: &dyn Geometry, center: Center) -> Result<Volumes, DecEr
             let last = *chain.last().expect("non-empty chain");
             let k = (last as u32).count_ones() as usize - 1;
             let contribution = match center {
-                Center::Circum => {
+                Center::Circum | Center::Weighted(_) => {
                     let mut prod = 1.0;
                     // chain[0] = top ⊃ chain[1] ⊃ … ⊃ last
                     for w in chain.windows(2) {
@@ -295,6 +306,44 @@ fn simplicial_volumes(g: &dyn Geometry, center: Center) -> Result<Volumes, DecEr
         primal,
         dual: dual.into_iter().map(Some).collect(),
     })
+}
+
+/// The area of the triangle with side lengths `l` by Heron's formula in Kahan's stable form:
+/// with the sides sorted a ≥ b ≥ c, ¼·√((a + (b + c))(c − (a − b))(c + (a − b))(a + (b − c))).
+/// `None` unless the sides are positive and finite and satisfy the strict triangle
+/// inequality.
+pub(crate) fn heron_area(l: [f64; 3]) -> Option<f64> {
+    let mut s = l;
+    s.sort_by(|x, y| y.total_cmp(x));
+    let (a, b, c) = (s[0], s[1], s[2]);
+    let q = (a + (b + c)) * (c - (a - b)) * (c + (a - b)) * (a + (b - c));
+    if !(q > 0.0) || !l.iter().all(|x| x.is_finite() && *x > 0.0) {
+        return None;
+    }
+    Some(0.25 * q.sqrt())
+}
+
+/// The three edges of 2-cell `t` in the order of its boundary column, or
+/// [`DecError::Unsupported`] (for the Hodge star of the dual named `dual`) if it is not a
+/// triangle.
+pub(crate) fn triangle_edges(
+    d2: &stokes_complex::Incidence,
+    t: usize,
+    dual: &str,
+) -> Result<[usize; 3], DecError> {
+    let col = d2.column(t);
+    if col.len() != 3 {
+        return Err(DecError::Unsupported {
+            operator: "Hodge star".into(),
+            dual: dual.into(),
+            reason: format!("2-cell {t} is not a triangle"),
+        });
+    }
+    let mut es = [0usize; 3];
+    for (i, (e, _)) in col.enumerate() {
+        es[i] = e;
+    }
+    Ok(es)
 }
 
 /// For every cell, the number of top cells whose closure contains it.
@@ -373,28 +422,9 @@ fn triangle_circumcentric(g: &dyn Geometry) -> Result<Volumes, DecError> {
         (a, b)
     };
     for t in 0..nf {
-        let col = d2.column(t);
-        if col.len() != 3 {
-            return Err(DecError::Unsupported {
-                operator: "Hodge star".into(),
-                dual: "circumcentric".into(),
-                reason: format!("2-cell {t} is not a triangle"),
-            });
-        }
-        let mut es = [0usize; 3];
-        for (i, (e, _)) in col.enumerate() {
-            es[i] = e;
-        }
+        let es = triangle_edges(d2, t, "circumcentric")?;
         let l = [len[es[0]], len[es[1]], len[es[2]]];
-        // Heron, stable: sort a ≥ b ≥ c
-        let mut s = l;
-        s.sort_by(|x, y| y.total_cmp(x));
-        let (a, b, c) = (s[0], s[1], s[2]);
-        let q = (a + (b + c)) * (c - (a - b)) * (c + (a - b)) * (a + (b - c));
-        if !(q > 0.0) || !l.iter().all(|x| x.is_finite() && *x > 0.0) {
-            return Err(DecError::InvalidMetric { simplex: t, dim: 2 });
-        }
-        let at = 0.25 * q.sqrt();
+        let at = heron_area(l).ok_or(DecError::InvalidMetric { simplex: t, dim: 2 })?;
         area[t] = at;
         let l2 = [l[0] * l[0], l[1] * l[1], l[2] * l[2]];
         for i in 0..3 {

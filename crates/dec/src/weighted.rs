@@ -11,8 +11,11 @@
 //! [`Circumcentric`](crate::Circumcentric).
 
 use crate::DecError;
-use crate::dual::{DualStructure, Volumes};
-use crate::geometry::{Geometry, local_simplex};
+use crate::dual::{
+    Center, DualStructure, V, Volumes, det, dot, heron_area, simplicial_volumes, sub,
+    triangle_edges,
+};
+use crate::geometry::Geometry;
 use stokes_complex::{CellComplex, CellShape, Embedding};
 
 /// The weighted-circumcentric (power, orthogonal) dual of a simplicial complex whose vertex
@@ -144,33 +147,6 @@ impl Weighted {
     }
 }
 
-type V = [f64; 3];
-
-fn sub(a: V, b: V) -> V {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn dot(a: V, b: V) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn det(g: &[[f64; 3]; 3], m: usize) -> f64 {
-    match m {
-        0 => 1.0,
-        1 => g[0][0],
-        2 => g[0][0] * g[1][1] - g[0][1] * g[1][0],
-        _ => {
-            g[0][0] * (g[1][1] * g[2][2] - g[1][2] * g[2][1])
-                - g[0][1] * (g[1][0] * g[2][2] - g[1][2] * g[2][0])
-                + g[0][2] * (g[1][0] * g[2][1] - g[1][1] * g[2][0])
-        }
-    }
-}
-
-fn factorial(m: usize) -> f64 {
-    (1..=m).map(|i| i as f64).product()
-}
-
 /// The weighted circumcentre of `points` (1 to 4 points in R³) with weights `weights`: the
 /// point `c = p₀ + Σᵢ aᵢ (pᵢ − p₀)` of their affine hull with equal power distance
 /// `|c − pᵢ|² − wᵢ` to all of them, i.e. the solution of the Gram system
@@ -219,18 +195,6 @@ pub fn weighted_circumcenter(points: &[[f64; 3]], weights: &[f64]) -> Option<[f6
     Some(c)
 }
 
-/// The m-volume of the simplex spanned by `pts`.
-fn simplex_volume(pts: &[V]) -> f64 {
-    let m = pts.len() - 1;
-    let mut g = [[0.0; 3]; 3];
-    for i in 0..m {
-        for j in 0..m {
-            g[i][j] = dot(sub(pts[i + 1], pts[0]), sub(pts[j + 1], pts[0]));
-        }
-    }
-    det(&g, m).max(0.0).sqrt() / factorial(m)
-}
-
 /// The weighted-circumcentric volumes of any simplicial complex (dimension ≤ 3) by the flag
 /// sum of [`Weighted`]'s definition, each top simplex placed from its edge lengths: the slow,
 /// obviously correct oracle for the triangle fast path, and the path used in dimensions 1
@@ -246,7 +210,7 @@ pub fn weighted_reference(g: &dyn Geometry, weights: &[f64]) -> Result<Volumes, 
     if g.cell_shape() != CellShape::Simplex {
         return Err(unsupported(g));
     }
-    flag_volumes(g, weights)
+    simplicial_volumes(g, Center::Weighted(weights))
 }
 
 fn unsupported(g: &dyn Geometry) -> DecError {
@@ -258,67 +222,6 @@ fn unsupported(g: &dyn Geometry) -> DecError {
             g.cell_shape()
         ),
     }
-}
-
-fn flag_volumes(g: &dyn Geometry, weights: &[f64]) -> Result<Volumes, DecError> {
-    let n = g.dim();
-    let mut primal: Vec<Vec<f64>> = (0..=n).map(|k| vec![f64::NAN; g.num_cells(k)]).collect();
-    let mut dual: Vec<Vec<f64>> = (0..=n).map(|k| vec![0.0; g.num_cells(k)]).collect();
-    primal[0].fill(1.0);
-    let full = (1usize << (n + 1)) - 1;
-    let mut centers = vec![[0.0; 3]; full + 1];
-    let mut stack: Vec<Vec<usize>> = Vec::new();
-    for t in 0..g.num_cells(n) {
-        let ls = local_simplex(g, n, t)?;
-        let wl: Vec<f64> = (0..=n).map(|i| weights[ls.face_index[1 << i]]).collect();
-        for (m, c) in centers.iter_mut().enumerate().skip(1) {
-            let idx: Vec<usize> = (0..=n).filter(|i| m >> i & 1 == 1).collect();
-            let pts: Vec<V> = idx.iter().map(|&i| ls.coords[i]).collect();
-            let ws: Vec<f64> = idx.iter().map(|&i| wl[i]).collect();
-            *c = weighted_circumcenter(&pts, &ws)
-                .ok_or(DecError::InvalidMetric { simplex: t, dim: n })?;
-            let k = idx.len() - 1;
-            if k > 0 && primal[k][ls.face_index[m]].is_nan() {
-                primal[k][ls.face_index[m]] = simplex_volume(&pts);
-            }
-        }
-        stack.push(vec![full]);
-        while let Some(chain) = stack.pop() {
-            let last = *chain.last().unwrap_or(&full);
-            let k = (last as u32).count_ones() as usize - 1;
-            let mut prod = 1.0;
-            for win in chain.windows(2) {
-                let (big, small) = (win[0], win[1]);
-                let opp = (big & !small).trailing_zeros() as usize;
-                let v = sub(centers[big], centers[small]);
-                let h = dot(v, v).sqrt();
-                let s = dot(v, sub(ls.coords[opp], centers[small]));
-                prod *= if s < 0.0 { -h } else { h };
-            }
-            dual[k][ls.face_index[last]] += prod / factorial(n - k);
-            if k > 0 {
-                for i in 0..=n {
-                    if last >> i & 1 == 1 {
-                        let mut c = chain.clone();
-                        c.push(last & !(1 << i));
-                        stack.push(c);
-                    }
-                }
-            }
-        }
-    }
-    for (k, pk) in primal.iter_mut().enumerate().take(n).skip(1) {
-        for (i, p) in pk.iter_mut().enumerate() {
-            if p.is_nan() {
-                let ls = local_simplex(g, k, i)?;
-                *p = simplex_volume(&ls.coords);
-            }
-        }
-    }
-    Ok(Volumes {
-        primal,
-        dual: dual.into_iter().map(Some).collect(),
-    })
 }
 
 /// The triangle-mesh fast path: de Goes et al.'s closed forms for `h_ij` and `d_ij`.
@@ -337,18 +240,7 @@ fn triangle_weighted(g: &dyn Geometry, w: &[f64]) -> Result<Volumes, DecError> {
     let mut dual0 = vec![0.0; nv];
     let mut dual1 = vec![0.0; ne];
     for t in 0..nf {
-        let col = d2.column(t);
-        if col.len() != 3 {
-            return Err(DecError::Unsupported {
-                operator: "Hodge star".into(),
-                dual: "weighted".into(),
-                reason: format!("2-cell {t} is not a triangle"),
-            });
-        }
-        let mut es = [0usize; 3];
-        for (i, (e, _)) in col.enumerate() {
-            es[i] = e;
-        }
+        let es = triangle_edges(d2, t, "weighted")?;
         // vertices vtx[c] and the edge opp[c] opposite each
         let [a, b] = ends(es[0]);
         let [p, q] = ends(es[1]);
@@ -365,14 +257,7 @@ fn triangle_weighted(g: &dyn Geometry, w: &[f64]) -> Result<Volumes, DecError> {
             return Err(DecError::InvalidMetric { simplex: t, dim: 2 });
         }
         let l = [len[opp[0]], len[opp[1]], len[opp[2]]];
-        let mut s = l;
-        s.sort_by(|x, y| y.total_cmp(x));
-        let (la, lb, lc) = (s[0], s[1], s[2]);
-        let qh = (la + (lb + lc)) * (lc - (la - lb)) * (lc + (la - lb)) * (la + (lb - lc));
-        if !(qh > 0.0) || !l.iter().all(|x| x.is_finite() && *x > 0.0) {
-            return Err(DecError::InvalidMetric { simplex: t, dim: 2 });
-        }
-        let at = 0.25 * qh.sqrt();
+        let at = heron_area(l).ok_or(DecError::InvalidMetric { simplex: t, dim: 2 })?;
         area[t] = at;
         let l2 = [l[0] * l[0], l[1] * l[1], l[2] * l[2]];
         let wt = [w[vtx[0]], w[vtx[1]], w[vtx[2]]];
@@ -411,7 +296,7 @@ impl DualStructure for Weighted {
         self.check_count(g)?;
         match g.cell_shape() {
             CellShape::Simplex if g.dim() == 2 => triangle_weighted(g, &self.weights),
-            CellShape::Simplex => flag_volumes(g, &self.weights),
+            CellShape::Simplex => simplicial_volumes(g, Center::Weighted(&self.weights)),
             _ => Err(unsupported(g)),
         }
     }

@@ -6,21 +6,8 @@ use stokes_complex::{
 };
 use stokes_dec::*;
 
-/// A deterministic pseudo-random vector in [−1, 1].
-fn rand_vec(n: usize, seed: u64) -> Vec<f64> {
-    let mut s = seed
-        .wrapping_mul(6364136223846793005)
-        .wrapping_add(1442695040888963407)
-        | 1;
-    (0..n)
-        .map(|_| {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            (s % 2_000_001) as f64 / 1_000_000.0 - 1.0
-        })
-        .collect()
-}
+mod common;
+use common::{jitter, rand_vec};
 
 fn assert_zero(m: &Matrix, what: &str) {
     for (i, j, v) in m.triplets() {
@@ -166,20 +153,6 @@ fn surface_identities<G: Geometry>(calc: &Calculus<G, Dim2>, name: &str) {
     );
 }
 
-fn jitter(
-    m: stokes_complex::Embedded<SurfaceMesh>,
-    amount: f64,
-) -> stokes_complex::Embedded<SurfaceMesh> {
-    let (mesh, pos) = m.into_parts();
-    let r = rand_vec(3 * pos.len(), 99);
-    let pos = pos
-        .iter()
-        .enumerate()
-        .map(|(i, p)| std::array::from_fn(|x| p[x] + amount * r[3 * i + x]))
-        .collect();
-    stokes_complex::Embedded::new(mesh, pos).unwrap()
-}
-
 fn flat_torus(n: usize) -> Intrinsic<SurfaceMesh> {
     // periodic equilateral lattice: vertex (i, j) = i + n j; all edges of length 1
     let v = |i: usize, j: usize| ((i % n) + n * (j % n)) as u32;
@@ -203,9 +176,9 @@ fn identities_on_surfaces() {
     );
     // UV tori and ring disks have cyclic quads, whose diagonals get ⋆₁ = 0 (cot α + cot β = 0):
     // jitter them so that every star is invertible
-    let torus = jitter(generators::torus(1.0, 0.4, 16, 10).unwrap(), 0.01);
+    let torus = jitter(generators::torus(1.0, 0.4, 16, 10).unwrap(), 0.01, 99);
     surface_identities(&Calculus::<_, Dim2>::new(torus).unwrap(), "jittered torus");
-    let disk = jitter(generators::disk(4, 12).unwrap(), 0.005);
+    let disk = jitter(generators::disk(4, 12).unwrap(), 0.005, 99);
     surface_identities(&Calculus::<_, Dim2>::new(disk).unwrap(), "jittered disk");
     surface_identities(
         &Calculus::<_, Dim2>::new(CubicalComplex::grid(&[5, 4], 0.5).unwrap()).unwrap(),

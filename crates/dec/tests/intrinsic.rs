@@ -6,34 +6,8 @@ use stokes_complex::{CellComplex, EdgeLengths, Embedded, FaceList, SurfaceMesh, 
 use stokes_dec::intrinsic::{FLIPS_PER_EDGE, IntrinsicTriangulation};
 use stokes_dec::*;
 
-struct Lcg(u64);
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    }
-}
-
-/// A sheared, jittered n × n grid of a parallelogram: many obtuse triangles, non-Delaunay.
-fn sheared_grid(n: usize, shear: f64, jitter: f64, seed: u64) -> Embedded<SurfaceMesh> {
-    let g = generators::grid(n, n, 1.0, 1.0).unwrap();
-    let mut rng = Lcg(seed);
-    let h = 1.0 / n as f64;
-    let mut pos = g.positions().to_vec();
-    for (v, p) in pos.iter_mut().enumerate() {
-        let (i, j) = (v % (n + 1), v / (n + 1));
-        if i > 0 && i < n && j > 0 && j < n {
-            p[0] += jitter * h * rng.next();
-            p[1] += jitter * h * rng.next();
-        }
-        p[0] += shear * p[1];
-    }
-    let (mesh, _) = g.into_parts();
-    Embedded::new(mesh, pos).unwrap()
-}
+mod common;
+use common::{Lcg, sheared_grid};
 
 fn lengths(m: &Embedded<SurfaceMesh>) -> Vec<f64> {
     EdgeLengths::from_embedding(m).unwrap().as_slice().to_vec()

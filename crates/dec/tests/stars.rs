@@ -6,6 +6,9 @@ use stokes_complex::{
 };
 use stokes_dec::*;
 
+mod common;
+use common::primal_dual_product;
+
 fn diag<A: Space, B: Space>(op: &Operator<A, B>) -> Vec<f64> {
     op.matrix().diagonal().expect("stars are diagonal").to_vec()
 }
@@ -237,11 +240,7 @@ fn dual_volume_identity() {
     let calc = Calculus::<_, Dim3>::new(&cube).unwrap();
     let v = calc.volumes().unwrap();
     for (k, binom) in [(0, 1.0), (1, 3.0), (2, 3.0), (3, 1.0)] {
-        let s: f64 = v.primal[k]
-            .iter()
-            .zip(v.dual[k].as_ref().unwrap())
-            .map(|(a, b)| a * b)
-            .sum();
+        let s = primal_dual_product(v, k);
         assert!((s - binom * 8.0).abs() < 1e-10, "k = {k}: {s}");
     }
     let sphere = generators::icosphere(2).unwrap();
@@ -249,11 +248,7 @@ fn dual_volume_identity() {
     let v = Calculus::<_, Dim2>::new(&sphere).unwrap();
     let v = v.volumes().unwrap();
     for (k, binom) in [(0, 1.0), (1, 2.0), (2, 1.0)] {
-        let s: f64 = v.primal[k]
-            .iter()
-            .zip(v.dual[k].as_ref().unwrap())
-            .map(|(a, b)| a * b)
-            .sum();
+        let s = primal_dual_product(v, k);
         assert!((s - binom * area).abs() < 1e-10, "k = {k}: {s}");
     }
 }

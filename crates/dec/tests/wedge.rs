@@ -12,20 +12,8 @@ use stokes_complex::{
 };
 use stokes_dec::*;
 
-fn rand_vec(n: usize, seed: u64) -> Vec<f64> {
-    let mut s = seed
-        .wrapping_mul(6364136223846793005)
-        .wrapping_add(1442695040888963407)
-        | 1;
-    (0..n)
-        .map(|_| {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            (s % 2_000_001) as f64 / 1_000_000.0 - 1.0
-        })
-        .collect()
-}
+mod common;
+use common::rand_vec;
 
 fn close(a: &[f64], b: &[f64], tol: f64, what: &str) {
     assert_eq!(a.len(), b.len(), "{what}: lengths");

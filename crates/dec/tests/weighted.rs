@@ -1,38 +1,11 @@
 //! Weighted (power) duals against independent computations: the circumcentric dual at zero
 //! weights, the flag-sum oracle, a planar power diagram solved in the test, and invariants.
 
-use stokes_complex::{CellComplex, Embedded, FaceList, PolygonComplex, SurfaceMesh, generators};
+use stokes_complex::{CellComplex, Embedded, FaceList, PolygonComplex, generators};
 use stokes_dec::*;
 
-/// A deterministic pseudo-random sequence in [−1, 1).
-struct Lcg(u64);
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    }
-}
-
-/// An n × n grid of the unit square with its interior vertices moved by up to `jitter` of
-/// the spacing.
-fn jittered_grid(n: usize, jitter: f64, seed: u64) -> Embedded<SurfaceMesh> {
-    let g = generators::grid(n, n, 1.0, 1.0).unwrap();
-    let mut rng = Lcg(seed);
-    let h = 1.0 / n as f64;
-    let mut pos = g.positions().to_vec();
-    for (v, p) in pos.iter_mut().enumerate() {
-        let (i, j) = (v % (n + 1), v / (n + 1));
-        if i > 0 && i < n && j > 0 && j < n {
-            p[0] += jitter * h * rng.next();
-            p[1] += jitter * h * rng.next();
-        }
-    }
-    let (mesh, _) = g.into_parts();
-    Embedded::new(mesh, pos).unwrap()
-}
+mod common;
+use common::{Lcg, primal_dual_product, sheared_grid};
 
 fn random_weights(n: usize, scale: f64, seed: u64) -> Vec<f64> {
     let mut rng = Lcg(seed);
@@ -62,7 +35,7 @@ fn assert_volumes_close(a: &Volumes, b: &Volumes, tol: f64, what: &str) {
 #[test]
 fn zero_weights_are_the_circumcentric_dual_in_every_degree() {
     let sphere = generators::icosphere(2).unwrap();
-    let grid = jittered_grid(8, 0.3, 1);
+    let grid = sheared_grid(8, 0.0, 0.3, 1);
     let cube = generators::cube_tetrahedra(2, 1.0).unwrap();
     for (name, g) in [
         ("icosphere", &sphere as &dyn Geometry),
@@ -82,7 +55,7 @@ fn zero_weights_are_the_circumcentric_dual_in_every_degree() {
 #[test]
 fn triangle_fast_path_equals_the_flag_sum_for_random_weights() {
     let sphere = generators::icosphere(2).unwrap();
-    let grid = jittered_grid(8, 0.3, 2);
+    let grid = sheared_grid(8, 0.0, 0.3, 2);
     for (name, g) in [
         ("icosphere", &sphere as &dyn Geometry),
         ("jittered grid", &grid as &dyn Geometry),
@@ -117,7 +90,7 @@ fn power_center(p: [[f64; 3]; 3], w: [f64; 3]) -> [f64; 2] {
 #[test]
 fn planar_power_diagram_computed_independently() {
     let n = 10;
-    let mesh = jittered_grid(n, 0.3, 4);
+    let mesh = sheared_grid(n, 0.0, 0.3, 4);
     let h = 1.0 / n as f64;
     let w = random_weights(mesh.num_cells(0), 0.15 * h * h, 5);
     let dual = Weighted::new(w.clone()).unwrap();
@@ -189,7 +162,7 @@ fn planar_power_diagram_computed_independently() {
 
 #[test]
 fn laplacian_keeps_the_constant_kernel_and_the_cells_tile_the_domain() {
-    let mesh = jittered_grid(8, 0.3, 6);
+    let mesh = sheared_grid(8, 0.0, 0.3, 6);
     let n = mesh.num_cells(0);
     let w = random_weights(n, 0.15 / 64.0, 7);
     let calc = Calculus::<_, Dim2>::with_dual(&mesh, Weighted::new(w).unwrap()).unwrap();
@@ -236,11 +209,7 @@ fn tetrahedral_power_cells_tile_the_volume() {
     let vol: f64 = v.primal[3].iter().sum();
     assert!((vol - 1.0).abs() < 1e-12);
     for (k, binom) in [(0, 1.0), (1, 3.0), (2, 3.0), (3, 1.0)] {
-        let s: f64 = v.primal[k]
-            .iter()
-            .zip(v.dual[k].as_ref().unwrap())
-            .map(|(a, b)| a * b)
-            .sum();
+        let s = primal_dual_product(&v, k);
         assert!((s - binom).abs() < 1e-12, "degree {k}: {s}");
     }
     let calc =

@@ -5,31 +5,8 @@
 use stokes_complex::{EdgeLengths, Embedded, Embedding, SurfaceMesh, generators};
 use stokes_dec::*;
 
-fn rand_vec(n: usize, seed: u64) -> Vec<f64> {
-    let mut s = seed
-        .wrapping_mul(6364136223846793005)
-        .wrapping_add(1442695040888963407)
-        | 1;
-    (0..n)
-        .map(|_| {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            (s % 2_000_001) as f64 / 1_000_000.0 - 1.0
-        })
-        .collect()
-}
-
-fn jitter(m: Embedded<SurfaceMesh>, amount: f64, seed: u64) -> Embedded<SurfaceMesh> {
-    let (mesh, pos) = m.into_parts();
-    let r = rand_vec(3 * pos.len(), seed);
-    let pos = pos
-        .iter()
-        .enumerate()
-        .map(|(i, p)| std::array::from_fn(|x| p[x] + amount * r[3 * i + x]))
-        .collect();
-    Embedded::new(mesh, pos).unwrap()
-}
+mod common;
+use common::{jitter, rand_vec};
 
 fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
     [a[0] - b[0], a[1] - b[1], a[2] - b[2]]

@@ -6,51 +6,11 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use faer::sparse::{SparseColMat, Triplet};
-use std::collections::HashMap;
 use std::hint::black_box;
-use stokes_complex::{EdgeLengths, Embedded, SurfaceMesh};
+use stokes_complex::{EdgeLengths, Embedded, SurfaceMesh, generators};
 use stokes_dec::cotan;
 use stokes_dec::solve::SpdSolver;
 use stokes_fields::ricci::{Cone, RicciOptions, ricci_flow};
-
-fn cube_sphere(n: usize) -> (Embedded<SurfaceMesh>, Vec<usize>) {
-    let mut ids: HashMap<[usize; 3], u32> = HashMap::new();
-    let mut pos: Vec<[f64; 3]> = Vec::new();
-    let mut tris: Vec<[u32; 3]> = Vec::new();
-    for a in 0..3 {
-        for side in [0, n] {
-            let (b, c) = if side == n {
-                ((a + 1) % 3, (a + 2) % 3)
-            } else {
-                ((a + 2) % 3, (a + 1) % 3)
-            };
-            for i in 0..n {
-                for j in 0..n {
-                    let mut q = [0u32; 4];
-                    for (k, (di, dj)) in [(0, 0), (1, 0), (1, 1), (0, 1)].into_iter().enumerate() {
-                        let mut p = [0; 3];
-                        p[a] = side;
-                        p[b] = i + di;
-                        p[c] = j + dj;
-                        q[k] = *ids.entry(p).or_insert_with(|| {
-                            let x = p.map(|t| t as f64 / n as f64 - 0.5);
-                            let r = (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]).sqrt();
-                            pos.push([x[0] / r, x[1] / r, x[2] / r]);
-                            (pos.len() - 1) as u32
-                        });
-                    }
-                    tris.push([q[0], q[1], q[2]]);
-                    tris.push([q[0], q[2], q[3]]);
-                }
-            }
-        }
-    }
-    let corners = (0..8)
-        .map(|k| ids[&[(k & 1) * n, ((k >> 1) & 1) * n, ((k >> 2) & 1) * n]] as usize)
-        .collect();
-    let mesh = SurfaceMesh::from_triangles(pos.len(), &tris).expect("mesh");
-    (Embedded::new(mesh, pos).expect("embedded"), corners)
-}
 
 /// The cotangent Laplacian with vertex 0 removed (SPD).
 fn pinned_laplacian(s: &Embedded<SurfaceMesh>) -> SparseColMat<usize, f64> {
@@ -70,7 +30,7 @@ fn pinned_laplacian(s: &Embedded<SurfaceMesh>) -> SparseColMat<usize, f64> {
 }
 
 fn bench(c: &mut Criterion) {
-    let (s, corners) = cube_sphere(91);
+    let (s, corners) = generators::cube_sphere(91).expect("cube sphere");
     let lengths = EdgeLengths::from_embedding(&s).expect("lengths");
     let cones: Vec<Cone> = corners.iter().map(|&v| Cone::quarter_turns(v, 1)).collect();
     let options = RicciOptions::default();

@@ -1,73 +1,12 @@
 //! Ricci flow to prescribed cone curvature: convergence, invariants of the flat metric and of
 //! its layout, and the typed errors.
 
-use std::collections::HashMap;
 use std::f64::consts::PI;
 use stokes_complex::{CellComplex, EdgeLengths, Embedded, SurfaceMesh, generators};
 use stokes_fields::FieldsError;
 use stokes_fields::ricci::{
     BoundaryCondition, Cone, FlatMetric, RicciEvent, RicciOptions, Scheme, ricci_flow,
 };
-
-/// A cube subdivided n × n per side, projected to the unit sphere (after `perturb` moves the
-/// points on the cube), and the ids of its 8 corners, by corner (x, y, z) ∈ {0, 1}³ as
-/// x + 2y + 4z.
-fn cube_sphere(
-    n: usize,
-    perturb: impl Fn([usize; 3]) -> [f64; 3],
-) -> (Embedded<SurfaceMesh>, [usize; 8]) {
-    let mut ids: HashMap<[usize; 3], u32> = HashMap::new();
-    let mut pos: Vec<[f64; 3]> = Vec::new();
-    let mut tris: Vec<[u32; 3]> = Vec::new();
-    let mut id = |p: [usize; 3], pos: &mut Vec<[f64; 3]>| -> u32 {
-        *ids.entry(p).or_insert_with(|| {
-            pos.push(perturb(p));
-            (pos.len() - 1) as u32
-        })
-    };
-    for a in 0..3 {
-        for side in [0, n] {
-            let (b, c) = if side == n {
-                ((a + 1) % 3, (a + 2) % 3)
-            } else {
-                ((a + 2) % 3, (a + 1) % 3)
-            };
-            for i in 0..n {
-                for j in 0..n {
-                    let at = |di: usize, dj: usize| {
-                        let mut p = [0; 3];
-                        p[a] = side;
-                        p[b] = i + di;
-                        p[c] = j + dj;
-                        p
-                    };
-                    let q = [at(0, 0), at(1, 0), at(1, 1), at(0, 1)].map(|p| id(p, &mut pos));
-                    tris.push([q[0], q[1], q[2]]);
-                    tris.push([q[0], q[2], q[3]]);
-                }
-            }
-        }
-    }
-    let mut corners = [0usize; 8];
-    for (k, c) in corners.iter_mut().enumerate() {
-        let p = [(k & 1) * n, ((k >> 1) & 1) * n, ((k >> 2) & 1) * n];
-        *c = ids[&p] as usize;
-    }
-    let pos: Vec<[f64; 3]> = pos
-        .into_iter()
-        .map(|p| {
-            let q = [p[0] - 0.5, p[1] - 0.5, p[2] - 0.5];
-            let r = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2]).sqrt();
-            [q[0] / r, q[1] / r, q[2] / r]
-        })
-        .collect();
-    let mesh = SurfaceMesh::from_triangles(pos.len(), &tris).unwrap();
-    (Embedded::new(mesh, pos).unwrap(), corners)
-}
-
-fn plain(n: usize) -> impl Fn([usize; 3]) -> [f64; 3] {
-    move |p| p.map(|x| x as f64 / n as f64)
-}
 
 /// The angle opposite `a` by the law of cosines (the slow, independent reference).
 fn acos_angle(a: f64, b: f64, c: f64) -> f64 {
@@ -208,7 +147,7 @@ fn torus_without_cones_becomes_flat() {
 
 #[test]
 fn cube_sphere_with_eight_quarter_turn_cones() {
-    let (s, corners) = cube_sphere(12, plain(12));
+    let (s, corners) = generators::cube_sphere(12).unwrap();
     let l = EdgeLengths::from_embedding(&s).unwrap();
     let cones: Vec<Cone> = corners.iter().map(|&v| Cone::quarter_turns(v, 1)).collect();
     let flat = converged(s.complex(), &l, &cones, "cube sphere, 8 cones");
@@ -252,7 +191,7 @@ fn cube_sphere_with_eight_quarter_turn_cones() {
 #[test]
 fn cube_sphere_with_four_half_turn_cones() {
     let n = 10;
-    let (s, corners) = cube_sphere(n, plain(n));
+    let (s, corners) = generators::cube_sphere(n).unwrap();
     let l = EdgeLengths::from_embedding(&s).unwrap();
     // a regular tetrahedron's vertices among the corners: (0,0,0), (1,1,0), (1,0,1), (0,1,1)
     let cones: Vec<Cone> = [0, 3, 5, 6]
@@ -356,7 +295,7 @@ fn disk_with_geodesic_curvature_boundary_needs_gauss_bonnet() {
 /// sliver triangles (angles under 1°).
 fn sliver_sphere() -> (Embedded<SurfaceMesh>, [usize; 8]) {
     let n = 9;
-    cube_sphere(n, move |p| {
+    generators::cube_sphere_with(n, move |p| {
         let mut q = p.map(|x| x as f64 / n as f64);
         // interior grid points with (i + j + k) % 3 == 0 move 99.5 % of the way to the next one
         let interior: Vec<usize> = (0..3).filter(|&a| p[a] != 0 && p[a] != n).collect();
@@ -368,6 +307,7 @@ fn sliver_sphere() -> (Embedded<SurfaceMesh>, [usize; 8]) {
         }
         q
     })
+    .unwrap()
 }
 
 fn min_angle(e: &Embedded<SurfaceMesh>) -> f64 {
@@ -443,7 +383,7 @@ fn slivers_converge_with_flips_and_fail_typed_without() {
 
 #[test]
 fn circle_packing_schemes() {
-    let (s, corners) = cube_sphere(6, plain(6));
+    let (s, corners) = generators::cube_sphere(6).unwrap();
     let l = EdgeLengths::from_embedding(&s).unwrap();
     let cones: Vec<Cone> = corners.iter().map(|&v| Cone::quarter_turns(v, 1)).collect();
     for scheme in [Scheme::Inversive, Scheme::Tangential] {
@@ -469,7 +409,7 @@ fn circle_packing_schemes() {
 
 #[test]
 fn validation_errors_carry_the_numbers() {
-    let (s, corners) = cube_sphere(4, plain(4));
+    let (s, corners) = generators::cube_sphere(4).unwrap();
     let mesh = s.complex();
     let l = EdgeLengths::from_embedding(&s).unwrap();
     let o = RicciOptions::default();
@@ -654,7 +594,7 @@ fn unsuitable_meshes_and_metrics_are_typed_errors() {
         Err(FieldsError::FieldUnsupported { .. })
     ));
     // an input metric that is not Euclidean on some face
-    let (s, corners) = cube_sphere(3, plain(3));
+    let (s, corners) = generators::cube_sphere(3).unwrap();
     let mut bad = EdgeLengths::from_embedding(&s).unwrap().as_slice().to_vec();
     let e = s.complex().edge(3 * 5);
     bad[e] = 10.0;

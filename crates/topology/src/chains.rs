@@ -38,7 +38,7 @@
 //! classical Smith normal form computation of homology with transformation matrices
 //! (Munkres, *Elements of Algebraic Topology*, §11).
 
-use crate::snf::{ColOp, Column, Elimination, dense_snf_tracked, eliminate, normalise};
+use crate::snf::{ColOp, Column, Elimination, dense_snf_tracked, eliminate, normalise, sub_scaled};
 use crate::{Homology, TopologyError};
 use stokes_complex::{CellComplex, Incidence};
 
@@ -210,15 +210,8 @@ fn degree_generators<C: CellComplex + ?Sized>(
         free_q.extend((0..nk).map(|r| vec![(r, 1)]));
     }
     // 2. the kernel of ∂ₖ on the free part of Q
-    let mut out: Vec<HomologyGenerator> = if k == 0 || c.num_cells(k - 1) == 0 {
+    let free = if k == 0 || c.num_cells(k - 1) == 0 {
         free_q
-            .into_iter()
-            .map(|chain| HomologyGenerator {
-                order: 0,
-                chain,
-                bounding: Vec::new(),
-            })
-            .collect()
     } else {
         let a = c.boundary(k)?;
         if a.ncols() != nk {
@@ -229,14 +222,15 @@ fn degree_generators<C: CellComplex + ?Sized>(
             });
         }
         free_cycles(a, &free_q, k)?
-            .into_iter()
-            .map(|chain| HomologyGenerator {
-                order: 0,
-                chain,
-                bounding: Vec::new(),
-            })
-            .collect()
     };
+    let mut out: Vec<HomologyGenerator> = free
+        .into_iter()
+        .map(|chain| HomologyGenerator {
+            order: 0,
+            chain,
+            bounding: Vec::new(),
+        })
+        .collect();
     out.extend(torsion);
     Ok(out)
 }
@@ -291,24 +285,10 @@ fn free_cycles(
                     chain.push((cell, x.checked_mul(y)?));
                 }
             }
-            sum_entries(chain)
+            normalise(chain)
         })
         .collect::<Option<_>>()
         .ok_or_else(over)
-}
-
-/// Sorts by cell, sums repeated cells (checked) and drops zeros.
-fn sum_entries(mut c: Vec<(usize, i64)>) -> Option<SparseChain> {
-    c.sort_unstable_by_key(|e| e.0);
-    let mut out: SparseChain = Vec::with_capacity(c.len());
-    for (r, v) in c {
-        match out.last_mut() {
-            Some(last) if last.0 == r => last.1 = last.1.checked_add(v)?,
-            _ => out.push((r, v)),
-        }
-    }
-    out.retain(|e| e.1 != 0);
-    Some(out)
 }
 
 /// V·w for each w in `ws`, with V = E₁·E₂·…·E_T the product of the recorded column
@@ -332,7 +312,7 @@ fn apply_ops(n: usize, ops: &[ColOp], ws: Vec<SparseChain>) -> Option<Vec<Sparse
             continue;
         }
         let yj = std::mem::take(&mut y[j]);
-        let merged = merge_sub(&y[c], &yj, op.f)?;
+        let merged = sub_scaled(&y[c], &yj, op.f, |_| {})?;
         y[c] = merged;
         y[j] = yj;
     }
@@ -340,31 +320,6 @@ fn apply_ops(n: usize, ops: &[ColOp], ws: Vec<SparseChain>) -> Option<Vec<Sparse
     for (j, row) in y.iter().enumerate() {
         for &(id, x) in row {
             out[id as usize].push((j, x));
-        }
-    }
-    Some(out)
-}
-
-/// x − f·y for sparse rows sorted by id.
-fn merge_sub(x: &[(u32, i64)], y: &[(u32, i64)], f: i64) -> Option<Vec<(u32, i64)>> {
-    let mut out = Vec::with_capacity(x.len() + y.len());
-    let (mut a, mut b) = (0, 0);
-    while a < x.len() || b < y.len() {
-        let ia = x.get(a).map_or(u32::MAX, |e| e.0);
-        let ib = y.get(b).map_or(u32::MAX, |e| e.0);
-        if ia < ib {
-            out.push(x[a]);
-            a += 1;
-        } else if ib < ia {
-            out.push((ib, y[b].1.checked_mul(f)?.checked_neg()?));
-            b += 1;
-        } else {
-            let v = x[a].1.checked_sub(y[b].1.checked_mul(f)?)?;
-            if v != 0 {
-                out.push((ia, v));
-            }
-            a += 1;
-            b += 1;
         }
     }
     Some(out)

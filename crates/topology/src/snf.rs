@@ -187,7 +187,7 @@ pub(crate) fn eliminate<const RECORD: bool>(
             };
             // column j −= (a·p)·pivot clears row r, since p² = 1
             let f = cols[j][pos].1.checked_mul(p)?;
-            let updated = sub_scaled(&cols[j], &pivot, f, &mut rows, j as u32)?;
+            let updated = sub_scaled(&cols[j], &pivot, f, |row| rows[row as usize].push(j as u32))?;
             cols[j] = updated;
             if RECORD {
                 ops.push(ColOp {
@@ -222,10 +222,11 @@ pub(crate) fn widen(a: &[Vec<i64>]) -> Vec<Vec<BigInt>> {
         .collect()
 }
 
-/// Sorts a column by row, sums repeated rows and drops zeros.
-pub(crate) fn normalise(mut c: Column) -> Option<Column> {
+/// Sorts a sparse vector (a column by row, a chain by cell) by index, sums repeated indices
+/// (checked: `None` on overflow) and drops zeros.
+pub(crate) fn normalise<I: Copy + Ord>(mut c: Vec<(I, i64)>) -> Option<Vec<(I, i64)>> {
     c.sort_unstable_by_key(|e| e.0);
-    let mut out: Column = Vec::with_capacity(c.len());
+    let mut out: Vec<(I, i64)> = Vec::with_capacity(c.len());
     for (r, v) in c {
         match out.last_mut() {
             Some(last) if last.0 == r => last.1 = last.1.checked_add(v)?,
@@ -236,8 +237,14 @@ pub(crate) fn normalise(mut c: Column) -> Option<Column> {
     Some(out)
 }
 
-/// x − f·y for sorted sparse columns, recording column `j` in the row lists of new entries.
-fn sub_scaled(x: &Column, y: &Column, f: i64, rows: &mut [Vec<u32>], j: u32) -> Option<Column> {
+/// x − f·y for sparse vectors sorted by index (checked: `None` on overflow), calling
+/// `new_entry(i)` for every index i that is in y but not in x.
+pub(crate) fn sub_scaled(
+    x: &[(u32, i64)],
+    y: &[(u32, i64)],
+    f: i64,
+    mut new_entry: impl FnMut(u32),
+) -> Option<Column> {
     let mut out = Vec::with_capacity(x.len() + y.len());
     let (mut a, mut b) = (0, 0);
     while a < x.len() || b < y.len() {
@@ -249,7 +256,7 @@ fn sub_scaled(x: &Column, y: &Column, f: i64, rows: &mut [Vec<u32>], j: u32) -> 
         } else if rb < ra {
             let v = y[b].1.checked_mul(f)?.checked_neg()?;
             out.push((rb, v));
-            rows[rb as usize].push(j);
+            new_entry(rb);
             b += 1;
         } else {
             let v = x[a].1.checked_sub(y[b].1.checked_mul(f)?)?;

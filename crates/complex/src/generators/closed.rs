@@ -3,6 +3,7 @@
 use super::triangle_mesh;
 use super::{Subdivision, at_least, fits, invalid, larger, normalize, positive, product};
 use crate::{ComplexError, Embedded, SurfaceMesh};
+use std::collections::HashMap;
 use std::f64::consts::TAU;
 
 /// The UV torus with radii `major` (centre of the tube to the z axis) and `minor` (the tube),
@@ -179,6 +180,95 @@ pub fn icosphere(subdivisions: u32) -> Result<Embedded<SurfaceMesh>, ComplexErro
     }
     let (positions, tris, _) = icosphere_parts(subdivisions);
     triangle_mesh(&tris, positions)
+}
+
+/// The unit sphere as the surface of a subdivided cube projected radially: the "cube
+/// sphere", whose 8 cube corners are natural cone points (angle sum 3π/2 in the flat cube
+/// metric, curvature π/2 each).
+///
+/// **Construction.** The cube [0, n]³ with every side cut into n × n unit squares, each
+/// square split into two triangles along a diagonal; lattice point p ∈ {0..n}³ goes to
+/// (p/n − ½)/‖p/n − ½‖ (see [`cube_sphere_with`] for other placements).
+///
+/// **Numbering.** Vertices in order of first appearance over the faces below. Sides in the
+/// order axis a = 0, 1, 2, and for each the side p_a = 0 then p_a = n; with (b, c) =
+/// (a+1, a+2) mod 3 on the side p_a = n and (a+2, a+1) mod 3 on p_a = 0, square (i, j)
+/// (i slowest, 0 ≤ i, j < n) has corners q₀ = (i, j), q₁ = (i+1, j), q₂ = (i+1, j+1),
+/// q₃ = (i, j+1) in the (p_b, p_c) coordinates and gives faces [q₀, q₁, q₂], [q₀, q₂, q₃].
+/// The second value lists the ids of the 8 cube corners, entry x + 2y + 4z being the corner
+/// (x, y, z)·n, (x, y, z) ∈ {0, 1}³.
+///
+/// **Orientation.** Every face normal points outward.
+///
+/// **Counts.** n₀ = 6n² + 2, n₁ = 18n², n₂ = 12n²; χ = 2.
+///
+/// # Errors
+/// [`ComplexError::InvalidParameter`] for n = 0 or a mesh too large for 32-bit indices.
+///
+/// ```
+/// use stokes_complex::{generators, CellComplex};
+/// let (s, corners) = generators::cube_sphere(3).unwrap();
+/// assert_eq!(s.cell_counts(), vec![56, 162, 108]);
+/// assert_eq!(s.euler_characteristic(), 2);
+/// assert_eq!(corners.len(), 8);
+/// ```
+pub fn cube_sphere(n: usize) -> Result<(Embedded<SurfaceMesh>, [usize; 8]), ComplexError> {
+    cube_sphere_with(n, |p| p.map(|t| t as f64 / n as f64))
+}
+
+/// The cube sphere of [`cube_sphere`] with the lattice points placed by `place` before the
+/// projection: lattice point p ∈ {0..n}³ on the cube's surface goes to
+/// (place(p) − c)/‖place(p) − c‖ with c = (½, ½, ½), so `place(p) = p/n` is [`cube_sphere`]
+/// and other maps perturb the mesh (same combinatorics, numbering and corner ids).
+///
+/// # Errors
+/// As [`cube_sphere`]; [`ComplexError::NonFiniteCoordinate`] naming the first vertex that
+/// `place` puts at the centre c or at a non-finite point.
+pub fn cube_sphere_with(
+    n: usize,
+    place: impl Fn([usize; 3]) -> [f64; 3],
+) -> Result<(Embedded<SurfaceMesh>, [usize; 8]), ComplexError> {
+    at_least("n", n, 1, "the cube needs at least one square per side")?;
+    // corners: 3·n₂ = 36n²
+    fits("n", n, product(n, n, 36))?;
+    let mut ids: HashMap<[usize; 3], u32> = HashMap::with_capacity(6 * n * n + 2);
+    let mut positions: Vec<[f64; 3]> = Vec::with_capacity(6 * n * n + 2);
+    let mut tris: Vec<[u32; 3]> = Vec::with_capacity(12 * n * n);
+    for a in 0..3 {
+        for side in [0, n] {
+            // (b, c, a) right-handed on the + side, swapped on the − side: outward normals
+            let (b, c) = if side == n {
+                ((a + 1) % 3, (a + 2) % 3)
+            } else {
+                ((a + 2) % 3, (a + 1) % 3)
+            };
+            for i in 0..n {
+                for j in 0..n {
+                    let mut q = [0u32; 4];
+                    for (k, (di, dj)) in [(0, 0), (1, 0), (1, 1), (0, 1)].into_iter().enumerate() {
+                        let mut p = [0; 3];
+                        p[a] = side;
+                        p[b] = i + di;
+                        p[c] = j + dj;
+                        q[k] = *ids.entry(p).or_insert_with(|| {
+                            let x = place(p).map(|t| t - 0.5);
+                            let r = (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]).sqrt();
+                            positions.push([x[0] / r, x[1] / r, x[2] / r]);
+                            (positions.len() - 1) as u32
+                        });
+                    }
+                    tris.push([q[0], q[1], q[2]]);
+                    tris.push([q[0], q[2], q[3]]);
+                }
+            }
+        }
+    }
+    let mut corners = [0usize; 8];
+    for (k, c) in corners.iter_mut().enumerate() {
+        let p = [(k & 1) * n, ((k >> 1) & 1) * n, ((k >> 2) & 1) * n];
+        *c = ids[&p] as usize;
+    }
+    Ok((triangle_mesh(&tris, positions)?, corners))
 }
 
 /// The boundary of the regular tetrahedron inscribed in the unit sphere: the smallest

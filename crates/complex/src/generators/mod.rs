@@ -10,7 +10,7 @@
 //! | [`grid`] | rectangle | 1 | yes | 1 |
 //! | [`disk`] | unit disk | 1 | yes | 1 |
 //! | [`annulus`] | annulus | 0 | yes | 2 |
-//! | [`sphere_tetrahedron`], [`octahedron`], [`icosphere`] | sphere | 2 | yes | 0 |
+//! | [`sphere_tetrahedron`], [`octahedron`], [`icosphere`], [`cube_sphere`] | sphere | 2 | yes | 0 |
 //! | [`torus`] | torus | 0 | yes | 0 |
 //! | [`genus_surface`] | closed surface of genus g | 2 − 2g | yes | 0 |
 //! | [`mobius_strip`] | Möbius strip | 0 | no | 1 |
@@ -34,7 +34,9 @@ mod solid;
 #[cfg(test)]
 mod tests;
 
-pub use closed::{genus_surface, icosphere, octahedron, sphere_tetrahedron, torus};
+pub use closed::{
+    cube_sphere, cube_sphere_with, genus_surface, icosphere, octahedron, sphere_tetrahedron, torus,
+};
 pub use nonorientable::{klein_bottle, mobius_strip, projective_plane};
 pub use planar::{annulus, disk, grid};
 pub use solid::{cube_tetrahedra, voxel_ball, voxel_torus};

@@ -407,6 +407,58 @@ fn small_spheres() {
 }
 
 #[test]
+fn cube_spheres() {
+    for n in 1..=5usize {
+        let (s, corners) = cube_sphere(n).unwrap();
+        check_surface(&s, &[6 * n * n + 2, 18 * n * n, 12 * n * n], 2, 0, true);
+        assert!(enclosed_volume(&s) > 0.0, "outward normals");
+        for f in 0..s.num_faces() {
+            assert!(dot(centroid(&s, f), s.face_vector_area(f)) > 0.0);
+        }
+        for v in 0..s.num_vertices() {
+            let q = s.vertex_position(v);
+            assert!((dot(q, q) - 1.0).abs() < 1e-12);
+        }
+        // corner x + 2y + 4z sits at (2x − 1, 2y − 1, 2z − 1)/√3 and has valence 3 (n = 1)
+        // or 6 (three squares, each split once or twice at the corner: 3..6 faces)
+        let mut sorted = corners.to_vec();
+        sorted.sort();
+        sorted.dedup();
+        assert_eq!(sorted.len(), 8);
+        for (k, &c) in corners.iter().enumerate() {
+            let want =
+                [k & 1, (k >> 1) & 1, (k >> 2) & 1].map(|b| (2.0 * b as f64 - 1.0) / 3f64.sqrt());
+            let got = s.vertex_position(c);
+            for a in 0..3 {
+                assert!((got[a] - want[a]).abs() < 1e-12, "corner {k}: {got:?}");
+            }
+            // three cube squares meet at a corner
+            let faces = s.vertex_faces(c).len();
+            assert!((3..=6).contains(&faces), "corner {k}: {faces} faces");
+        }
+        // every other vertex is a lattice point on the cube's surface: 4 squares meet there
+        for v in 0..s.num_vertices() {
+            if !corners.contains(&v) {
+                let faces = s.vertex_faces(v).len();
+                assert!((4..=8).contains(&faces), "vertex {v}: {faces} faces");
+            }
+        }
+    }
+    // the placement variant: identity placement is the plain one; a centre point is an error
+    let n = 3;
+    let (a, ca) = cube_sphere(n).unwrap();
+    let (b, cb) = cube_sphere_with(n, |p| p.map(|t| t as f64 / n as f64)).unwrap();
+    assert_eq!(ca, cb);
+    assert_eq!(a.positions(), b.positions());
+    assert!(matches!(
+        cube_sphere_with(n, |_| [0.5; 3]),
+        Err(ComplexError::NonFiniteCoordinate { .. })
+    ));
+    assert_eq!(blamed(cube_sphere(0)), "n");
+    assert_eq!(blamed(cube_sphere(1 << 20)), "n");
+}
+
+#[test]
 fn genus_surfaces() {
     for g in 0..=4usize {
         for r in 1..=3usize {
