@@ -359,9 +359,20 @@ fn krylov(
     edges: &[DualEdge],
     opts: &SmoothestOptions,
 ) -> Result<(Vec<f64>, usize), FieldsError> {
+    krylov_pencil(conn.face_areas().to_vec(), edges, opts)
+}
+
+/// The smallest eigenvector of the pencil `(A, diag(mass))`, `A` the connection Laplacian of
+/// `edges` (whose `f`, `g` index the entries of `mass`), by Krylov–Schur; returns it
+/// interleaved (re, im) and the number of solves.
+fn krylov_pencil(
+    mass: Vec<f64>,
+    edges: &[DualEdge],
+    opts: &SmoothestOptions,
+) -> Result<(Vec<f64>, usize), FieldsError> {
     use faer::c64;
     use stokes_dec::spectrum::{EigenOptions, MassMatrix, smallest_eigenpairs_complex};
-    let nf = conn.mesh().num_faces();
+    let nf = mass.len();
     let mut diag = vec![0.0; nf];
     for e in edges {
         diag[e.f] += e.w;
@@ -378,7 +389,7 @@ fn krylov(
     }
     let a = SparseColMat::try_new_from_triplets(nf, nf, &t)
         .map_err(|e| FieldsError::Dec(stokes_dec::DecError::LinearAlgebra(format!("{e:?}"))))?;
-    let m = MassMatrix::Diagonal(conn.face_areas().to_vec());
+    let m = MassMatrix::Diagonal(mass);
     let eo = EigenOptions::<c64> {
         tol: (opts.tolerance * 1e4).min(1e-2),
         block_size: Some(1),
@@ -481,4 +492,429 @@ pub fn field_energy(conn: &Connection<'_>, field: &DirectionField) -> Result<f64
     let e: f64 = u.iter().zip(&au).map(|(a, b)| a * b).sum();
     let area: f64 = conn.face_areas().iter().sum();
     Ok(e / area)
+}
+
+/// The curvature guidance of [`aligned_field`]: per face the `n`-th power representation
+/// `q_f = |κ₁ − κ₂| e^{i n φ_f}` (interleaved re, im: `q[2f]`, `q[2f + 1]`) of the principal
+/// curvature directions, `φ_f` the direction of the larger principal curvature in the face
+/// frame of [`Connection`], `n` even.
+///
+/// The shape operator of face `f` comes from the dihedral angles (Cohen-Steiner and Morvan's
+/// edge-based tensor): with `θ_e` the signed dihedral angle at edge `e` (the angle between the
+/// normals of its two faces, positive where the surface is convex for the orientation's
+/// normals, 0 on the boundary), `ℓ_e` its length and `ê_e` its unit direction,
+/// `T_f = Σ_{e ∈ ∂f} ½ θ_e ℓ_e ê_e ⊗ ê_e / area_f`. `T_f` bends across its edges, so its
+/// eigenvectors are the principal directions swapped: the shape operator is
+/// `S_f = tr(T_f) I − T_f`. Writing the edge at angle `α_e` in the face frame, the traceless
+/// part of `T_f` is `z_f = Σ ½ θ_e ℓ_e e^{2iα_e} / area_f`, so `S_f` has the larger eigenvalue
+/// `κ₁` at `φ_f = arg(−z_f)/2` and `κ₁ − κ₂ = |z_f|`; then
+/// `q_f = |z_f| (−z_f/|z_f|)^{n/2}` (0 at an umbilic face, `z_f = 0`).
+///
+/// # Errors
+/// [`FieldsError::FieldInvalidParameter`] for an odd or zero `n` (principal directions are a
+/// line field), [`FieldsError::FieldLengthMismatch`] unless there is one position per vertex.
+pub fn curvature_guidance(
+    conn: &Connection<'_>,
+    positions: &[[f64; 3]],
+    n: u32,
+) -> Result<Vec<f64>, FieldsError> {
+    check_n(n)?;
+    if n % 2 != 0 {
+        return Err(FieldsError::FieldInvalidParameter {
+            name: "n",
+            value: n.to_string(),
+            reason: "curvature alignment needs an even symmetry order (principal directions are lines)",
+        });
+    }
+    let mesh = conn.mesh();
+    if positions.len() != mesh.num_vertices() {
+        return Err(FieldsError::FieldLengthMismatch {
+            what: "vertex positions",
+            expected: mesh.num_vertices(),
+            got: positions.len(),
+        });
+    }
+    let sub = |a: [f64; 3], b: [f64; 3]| [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+    let cross = |a: [f64; 3], b: [f64; 3]| {
+        [
+            a[1] * b[2] - a[2] * b[1],
+            a[2] * b[0] - a[0] * b[2],
+            a[0] * b[1] - a[1] * b[0],
+        ]
+    };
+    let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    let normal = |f: usize| {
+        let vs = mesh.face_vertices(f);
+        let p = |i: usize| positions[vs[i] as usize];
+        let c = cross(sub(p(1), p(0)), sub(p(2), p(0)));
+        let l = dot(c, c).sqrt();
+        if l > 0.0 { c.map(|x| x / l) } else { c }
+    };
+    let normals: Vec<[f64; 3]> = (0..mesh.num_faces()).map(normal).collect();
+    let mut q = vec![0.0; 2 * mesh.num_faces()];
+    for f in 0..mesh.num_faces() {
+        let (mut zr, mut zi) = (0.0, 0.0);
+        for h in mesh.face_halfedges(f) {
+            let t = mesh.twin(h);
+            if t == NONE {
+                continue;
+            }
+            let g = mesh.face(t as usize);
+            let a = positions[mesh.origin(h) as usize];
+            let b = positions[mesh.origin(mesh.next(h)) as usize];
+            let e = sub(b, a);
+            let le = dot(e, e).sqrt();
+            if !(le > 0.0) {
+                continue;
+            }
+            let e = e.map(|x| x / le);
+            let theta = dot(cross(normals[f], normals[g]), e).atan2(dot(normals[f], normals[g]));
+            let (s, c) = (2.0 * conn.halfedge_angle(h)).sin_cos();
+            let w = 0.5 * theta * conn.lengths()[mesh.edge(h)];
+            zr += w * c;
+            zi += w * s;
+        }
+        let area = conn.face_area(f);
+        let (zr, zi) = (-zr / area, -zi / area);
+        let r = (zr * zr + zi * zi).sqrt();
+        if r > 0.0 {
+            let phi2 = zi.atan2(zr); // 2φ
+            let (s, c) = (0.5 * n as f64 * phi2).sin_cos();
+            q[2 * f] = r * c;
+            q[2 * f + 1] = r * s;
+        }
+    }
+    Ok(q)
+}
+
+/// Options of [`aligned_field`].
+#[derive(Clone, Copy, Debug)]
+pub struct AlignedOptions {
+    /// The symmetry order n (default 4; even for [`curvature_aligned_field`]).
+    pub n: u32,
+    /// The parameter `t < 1` of `λ = t λ₁` (default 0): `t → 1` approaches the smoothest field,
+    /// `t → −∞` the guidance itself.
+    pub t: f64,
+}
+
+impl Default for AlignedOptions {
+    fn default() -> Self {
+        AlignedOptions { n: 4, t: 0.0 }
+    }
+}
+
+/// The result of [`aligned_field`].
+#[derive(Clone, Debug)]
+pub struct AlignedField {
+    /// The field, `θ_f = arg(u_f)/n`.
+    pub field: DirectionField,
+    /// The solution `u` (interleaved re, im), not normalised.
+    pub u: Vec<f64>,
+    /// The shift `λ = t λ₁` used.
+    pub lambda: f64,
+    /// The smallest eigenvalue `λ₁` of `A u = λ M u` ([`smoothest_field`]); `None` when
+    /// `t = 0` (not needed).
+    pub smallest_eigenvalue: Option<f64>,
+}
+
+/// The smoothest n-direction face field aligned with a guidance field (Knöppel et al. 2013,
+/// §6): the solution of the single linear system
+///
+/// ```text
+/// (A − λ M) u = M q,      λ = t λ₁,  t < 1,
+/// ```
+///
+/// with `A` and `M = diag(area_f)` the connection Laplacian and mass of the
+/// [module documentation](self), `λ₁` its smallest eigenvalue and `q` the guidance in the
+/// `n`-th power representation (interleaved re, im per face, e.g. [`curvature_guidance`]).
+/// It is the stationary point of `uᴴAu − λ uᴴMu − 2 Re(uᴴMq)`, which for `λ < λ₁` is strictly
+/// convex: `u` trades smoothness `uᴴAu` against agreement with `q`, faces with a larger `|q_f|`
+/// pulling harder. The field is `θ_f = arg(u_f)/n`. With `t = 0` no eigenvalue is needed; the
+/// system is solved in its real `2F × 2F` form with [`SpdSolver`], regularised by `εM`,
+/// `ε = 10⁻¹⁰ tr A / tr M` (as the inverse iteration of [`smoothest_field`]), so that on a
+/// surface that carries a parallel n-direction field (`λ₁ = 0`, `A` singular: e.g. a polycube
+/// whose angle defects are multiples of 2π/n) the result is the parallel field nearest to `q`
+/// rather than a failed factorisation.
+///
+/// # Errors
+/// [`FieldsError::FieldInvalidParameter`] for `n = 0`, a `t` that is not finite or not below
+/// 1, or a non-finite guidance value; [`FieldsError::FieldLengthMismatch`] unless `q` has
+/// `2F` values; [`FieldsError::Dec`] if the eigensolve or the factorisation fails.
+pub fn aligned_field(
+    conn: &Connection<'_>,
+    q: &[f64],
+    opts: &AlignedOptions,
+) -> Result<AlignedField, FieldsError> {
+    check_n(opts.n)?;
+    if !(opts.t.is_finite() && opts.t < 1.0) {
+        return Err(FieldsError::FieldInvalidParameter {
+            name: "t",
+            value: opts.t.to_string(),
+            reason: "λ = t λ₁ needs a finite t < 1 (A − λM positive definite)",
+        });
+    }
+    let nf = conn.mesh().num_faces();
+    if q.len() != 2 * nf {
+        return Err(FieldsError::FieldLengthMismatch {
+            what: "guidance (re, im per face)",
+            expected: 2 * nf,
+            got: q.len(),
+        });
+    }
+    if let Some(i) = q.iter().position(|x| !x.is_finite()) {
+        return Err(FieldsError::FieldInvalidParameter {
+            name: "guidance",
+            value: format!("{} (face {})", q[i], i / 2),
+            reason: "guidance values must be finite",
+        });
+    }
+    let smallest = if opts.t == 0.0 {
+        None
+    } else {
+        let s = smoothest_field(
+            conn,
+            &SmoothestOptions {
+                n: opts.n,
+                ..Default::default()
+            },
+        )?;
+        Some(s.eigenvalue.max(0.0))
+    };
+    let lambda = opts.t * smallest.unwrap_or(0.0);
+    let edges = dual_edges(conn, opts.n);
+    let tr_a: f64 = 2.0 * edges.iter().map(|e| e.w).sum::<f64>();
+    let tr_m: f64 = conn.face_areas().iter().sum();
+    // A − λM + εM, ε = 10⁻¹⁰ tr A / tr M (see the doc)
+    let shift = if tr_a > 0.0 {
+        -lambda * tr_m / tr_a
+    } else {
+        0.0
+    } + 1e-10;
+    let (s, _) = assemble(conn, &edges, shift)?;
+    let solver = SpdSolver::new(&s)?;
+    let rhs: Vec<f64> = (0..2 * nf).map(|i| conn.face_area(i / 2) * q[i]).collect();
+    let u = solver.solve(&rhs)?;
+    let nfl = opts.n as f64;
+    let angles = (0..nf)
+        .map(|f| u[2 * f + 1].atan2(u[2 * f]) / nfl)
+        .collect();
+    Ok(AlignedField {
+        field: DirectionField { n: opts.n, angles },
+        u,
+        lambda,
+        smallest_eigenvalue: smallest,
+    })
+}
+
+/// [`aligned_field`] with the curvature guidance of [`curvature_guidance`] of the embedding
+/// `positions` (which must match the connection's metric).
+///
+/// # Errors
+/// As [`curvature_guidance`] and [`aligned_field`].
+///
+/// ```
+/// use stokes_complex::generators;
+/// use stokes_fields::connection::Connection;
+/// use stokes_fields::direction::{curvature_aligned_field, AlignedOptions};
+/// let torus = generators::torus(4.0, 1.0, 48, 12).unwrap();
+/// let conn = Connection::from_embedding(&torus).unwrap();
+/// let a = curvature_aligned_field(&conn, torus.positions(), &AlignedOptions::default()).unwrap();
+/// // Poincaré–Hopf: 4χ = 0 on a torus
+/// assert_eq!(a.field.indices(&conn).unwrap().iter().sum::<i32>(), 0);
+/// ```
+pub fn curvature_aligned_field(
+    conn: &Connection<'_>,
+    positions: &[[f64; 3]],
+    opts: &AlignedOptions,
+) -> Result<AlignedField, FieldsError> {
+    let q = curvature_guidance(conn, positions, opts.n)?;
+    aligned_field(conn, &q, opts)
+}
+
+/// An n-direction field on the vertices of a mesh: vertex `v` carries the directions
+/// `angles[v] + 2πj/n`, angles in the vertex frames of [`Connection`]
+/// ([`Connection::halfedge_vertex_angle`]; neighbouring frames are related by
+/// [`Connection::transport_along`]). Its singularities sit in faces
+/// ([`index::face_indices`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct VertexDirectionField {
+    /// The symmetry order.
+    pub n: u32,
+    /// One representative angle per vertex.
+    pub angles: Vec<f64>,
+}
+
+impl VertexDirectionField {
+    /// The index in `1/n` turns at every face ([`index::face_indices`]).
+    ///
+    /// # Errors
+    /// As [`index::face_indices`].
+    pub fn indices(&self, conn: &Connection<'_>) -> Result<Vec<i32>, FieldsError> {
+        index::face_indices(conn, &self.angles, self.n)
+    }
+
+    /// The singular faces with their indices ([`index::face_singularities`]).
+    ///
+    /// # Errors
+    /// As [`index::face_indices`].
+    pub fn singularities(
+        &self,
+        conn: &Connection<'_>,
+    ) -> Result<Vec<index::FaceSingularity>, FieldsError> {
+        index::face_singularities(conn, &self.angles, self.n)
+    }
+}
+
+/// The result of [`smoothest_vertex_field`].
+#[derive(Clone, Debug)]
+pub struct SmoothestVertexField {
+    /// The field.
+    pub field: VertexDirectionField,
+    /// The eigenvalue λ = E(u) / uᴴMu.
+    pub eigenvalue: f64,
+    /// Krylov–Schur solves done.
+    pub iterations: usize,
+}
+
+/// The primal edges of the vertex connection Laplacian: cotangent weight and `e^{i n ρ}`,
+/// `ρ` the transport along the edge from `origin(edge_halfedge(e))` to its other end.
+fn primal_edges(conn: &Connection<'_>, n: u32) -> Vec<DualEdge> {
+    let mesh = conn.mesh();
+    let c = crate::trivial::cotan_edge_weights(conn);
+    (0..mesh.num_edges())
+        .map(|e| {
+            let h = mesh.edge_halfedge(e);
+            let rho = conn.transport_along(h);
+            let (s, co) = (n as f64 * rho).sin_cos();
+            DualEdge {
+                f: mesh.origin(h) as usize,
+                g: mesh.origin(mesh.next(h)) as usize,
+                w: c[e],
+                r: (co, s),
+            }
+        })
+        .collect()
+}
+
+/// The barycentric vertex areas `⋆₀ = Σ_{f ∋ v} area_f / 3` (the lumped mass of Knöppel et
+/// al.'s vertex formulation).
+fn vertex_areas(conn: &Connection<'_>) -> Vec<f64> {
+    let mesh = conn.mesh();
+    let mut m = vec![0.0; mesh.num_vertices()];
+    for f in 0..mesh.num_faces() {
+        for &v in mesh.face_vertices(f) {
+            m[v as usize] += conn.face_area(f) / 3.0;
+        }
+    }
+    m
+}
+
+/// The smoothest n-direction **vertex** field: Knöppel, Crane, Pinkall, Schröder 2013, §5
+/// (the original, vertex-based formulation). With `u_v = e^{i n ψ_v}` in the vertex frames,
+///
+/// ```text
+/// E(u) = uᴴ A u = Σ_{edges e = ij} c_e |u_j − e^{i n ρ_ij} u_i|²,   M = diag(⋆₀)
+/// ```
+///
+/// with the cotangent weights `c_e = ½ (cot α_e + cot β_e)`
+/// ([`crate::trivial::cotan_edge_weights`]), `ρ_ij` = [`Connection::transport_along`] and
+/// `⋆₀` the barycentric vertex areas (one third of the areas of the faces around `v`); the
+/// field is the eigenvector of the smallest eigenvalue of `A u = λ M u`, by shift-invert
+/// Krylov–Schur ([`stokes_dec::spectrum::smallest_eigenpairs_complex`]), `ψ_v = arg(u_v)/n`.
+/// Its singularities lie in faces ([`index::face_indices`]). Only
+/// [`EigenSolver::Krylov`] is supported here.
+///
+/// # Errors
+/// [`FieldsError::FieldInvalidParameter`] for `n = 0` or `max_iterations = 0`,
+/// [`FieldsError::FieldUnsupported`] for [`EigenSolver::InversePower`] or an unreferenced
+/// vertex (no mass), [`FieldsError::Dec`] if the eigensolve fails (e.g. `A − σM` not positive
+/// definite on a mesh with strongly negative cotangent weights).
+///
+/// ```
+/// use stokes_complex::generators;
+/// use stokes_fields::connection::Connection;
+/// use stokes_fields::direction::{smoothest_vertex_field, SmoothestOptions};
+/// let sphere = generators::icosphere(2).unwrap();
+/// let conn = Connection::from_embedding(&sphere).unwrap();
+/// let s = smoothest_vertex_field(&conn, &SmoothestOptions::default()).unwrap();
+/// // Poincaré–Hopf at the faces: Σ k = 4χ = 8 quarter turns
+/// assert_eq!(s.field.indices(&conn).unwrap().iter().sum::<i32>(), 8);
+/// ```
+pub fn smoothest_vertex_field(
+    conn: &Connection<'_>,
+    opts: &SmoothestOptions,
+) -> Result<SmoothestVertexField, FieldsError> {
+    check_n(opts.n)?;
+    if opts.max_iterations == 0 {
+        return Err(FieldsError::FieldInvalidParameter {
+            name: "max_iterations",
+            value: "0".into(),
+            reason: "at least one iteration is needed",
+        });
+    }
+    if opts.solver != EigenSolver::Krylov {
+        return Err(FieldsError::FieldUnsupported {
+            what: "the smoothest vertex field",
+            reason: "only the Krylov–Schur eigensolver is implemented for vertex fields".into(),
+        });
+    }
+    let mass = vertex_areas(conn);
+    if let Some(v) = mass.iter().position(|&m| !(m > 0.0)) {
+        return Err(FieldsError::FieldUnsupported {
+            what: "the smoothest vertex field",
+            reason: format!("vertex {v} is used by no face (zero mass)"),
+        });
+    }
+    let edges = primal_edges(conn, opts.n);
+    let (u, iterations) = krylov_pencil(mass.clone(), &edges, opts)?;
+    let nv = mass.len();
+    let mut au = vec![0.0; 2 * nv];
+    apply(&edges, &u, &mut au);
+    let um: f64 = (0..2 * nv).map(|i| mass[i / 2] * u[i] * u[i]).sum();
+    let eigenvalue = u.iter().zip(&au).map(|(a, b)| a * b).sum::<f64>() / um;
+    let nfl = opts.n as f64;
+    let angles = (0..nv)
+        .map(|v| u[2 * v + 1].atan2(u[2 * v]) / nfl)
+        .collect();
+    Ok(SmoothestVertexField {
+        field: VertexDirectionField { n: opts.n, angles },
+        eigenvalue,
+        iterations,
+    })
+}
+
+/// The smoothness energy per area of a unit n-direction vertex field,
+/// `Σ_e c_e |u_j − e^{i n ρ_ij} u_i|² / Σ_v ⋆₀(v)` with `u_v = e^{i n ψ_v}` (the Rayleigh
+/// quotient of [`smoothest_vertex_field`]'s pencil).
+///
+/// # Errors
+/// [`FieldsError::FieldInvalidParameter`] for `n = 0`,
+/// [`FieldsError::FieldLengthMismatch`] unless there is one angle per vertex.
+pub fn vertex_field_energy(
+    conn: &Connection<'_>,
+    field: &VertexDirectionField,
+) -> Result<f64, FieldsError> {
+    check_n(field.n)?;
+    let nv = conn.mesh().num_vertices();
+    if field.angles.len() != nv {
+        return Err(FieldsError::FieldLengthMismatch {
+            what: "vertex field angles",
+            expected: nv,
+            got: field.angles.len(),
+        });
+    }
+    let edges = primal_edges(conn, field.n);
+    let n = field.n as f64;
+    let u: Vec<f64> = field
+        .angles
+        .iter()
+        .flat_map(|a| {
+            let (s, c) = (n * a).sin_cos();
+            [c, s]
+        })
+        .collect();
+    let mut au = vec![0.0; 2 * nv];
+    apply(&edges, &u, &mut au);
+    let e: f64 = u.iter().zip(&au).map(|(a, b)| a * b).sum();
+    Ok(e / vertex_areas(conn).iter().sum::<f64>())
 }

@@ -155,3 +155,114 @@ pub fn edge_misfit(
         })
         .collect())
 }
+
+/// A singular face of an n-direction field on vertices and its index in `1/n` turns.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct FaceSingularity {
+    /// The face.
+    pub face: usize,
+    /// The index in `1/n` turns (signed).
+    pub index: i32,
+}
+
+/// The curvature term of face `f` for fields on vertices: the holonomy of the vertex-frame
+/// transport ([`Connection::transport_along`]) around the face, as a real number,
+/// `Ω_f = Σ_{corners c of f} s_v α_c − π` with `α_c` the corner angle at vertex `v` and
+/// `s_v = 2π/Θ_v` the frame rescaling (1 at a boundary vertex). Counter-clockwise transport
+/// around `f` rotates by `Ω_f` (mod 2π); on a closed surface `Σ_f Ω_f = 2πV − πF = 2πχ`
+/// (Knöppel et al. 2013, §5: the vertex frames spread each vertex's curvature over its faces in
+/// proportion to their angles).
+pub fn face_curvature(conn: &Connection<'_>, f: usize) -> f64 {
+    let mesh = conn.mesh();
+    let mut s = -std::f64::consts::PI;
+    for h in mesh.face_halfedges(f) {
+        let v = mesh.origin(h) as usize;
+        let scale = if mesh.is_boundary_vertex(v) {
+            1.0
+        } else {
+            TAU / conn.angle_sum(v)
+        };
+        s += scale * conn.corner_angle(h);
+    }
+    s
+}
+
+fn check_vertex(conn: &Connection<'_>, angles: &[f64], n: u32) -> Result<(), FieldsError> {
+    if n == 0 {
+        return Err(FieldsError::FieldInvalidParameter {
+            name: "n",
+            value: "0".into(),
+            reason: "the symmetry order of a direction field is at least 1",
+        });
+    }
+    let nv = conn.mesh().num_vertices();
+    if angles.len() != nv {
+        return Err(FieldsError::FieldLengthMismatch {
+            what: "vertex field angles",
+            expected: nv,
+            got: angles.len(),
+        });
+    }
+    if let Some(v) = angles.iter().position(|a| !a.is_finite()) {
+        return Err(FieldsError::FieldInvalidParameter {
+            name: "field angle",
+            value: format!("{} (vertex {v})", angles[v]),
+            reason: "field angles must be finite",
+        });
+    }
+    Ok(())
+}
+
+/// The index in `1/n` turns at every face of the n-direction **vertex** field `angles` (one
+/// angle per vertex, in the vertex frames of [`Connection`]): with the face's half-edges
+/// `i → j` counter-clockwise and `ρ_ij` = [`Connection::transport_along`],
+///
+/// ```text
+/// k_f = ( Σ_{i→j} wrap(n (ψ_j − ψ_i − ρ_ij)) + n Ω_f ) / 2π
+/// ```
+///
+/// (`Ω_f` of [`face_curvature`]). It is an integer, signed as [`vertex_indices`] (a source
+/// +n), and on a closed surface the indices sum to `n χ`: each edge's two wrapped terms cancel
+/// and `Σ Ω_f = 2πχ`. Cost `O(#half-edges)`.
+///
+/// # Errors
+/// [`FieldsError::FieldInvalidParameter`] for `n = 0` or a non-finite angle (naming the
+/// vertex), [`FieldsError::FieldLengthMismatch`] unless there is one angle per vertex.
+pub fn face_indices(
+    conn: &Connection<'_>,
+    angles: &[f64],
+    n: u32,
+) -> Result<Vec<i32>, FieldsError> {
+    check_vertex(conn, angles, n)?;
+    let mesh = conn.mesh();
+    let nf = n as f64;
+    Ok((0..mesh.num_faces())
+        .map(|f| {
+            let mut d = nf * face_curvature(conn, f);
+            for h in mesh.face_halfedges(f) {
+                let i = mesh.origin(h) as usize;
+                let j = mesh.origin(mesh.next(h)) as usize;
+                d += wrap_angle(nf * (angles[j] - angles[i] - conn.transport_along(h)));
+            }
+            (d / TAU).round() as i32
+        })
+        .collect())
+}
+
+/// The singular faces (nonzero index) of the vertex field, in face order, with their indices
+/// in `1/n` turns ([`face_indices`]).
+///
+/// # Errors
+/// As [`face_indices`].
+pub fn face_singularities(
+    conn: &Connection<'_>,
+    angles: &[f64],
+    n: u32,
+) -> Result<Vec<FaceSingularity>, FieldsError> {
+    Ok(face_indices(conn, angles, n)?
+        .into_iter()
+        .enumerate()
+        .filter(|&(_, k)| k != 0)
+        .map(|(face, index)| FaceSingularity { face, index })
+        .collect())
+}

@@ -283,6 +283,52 @@ pub fn trivial_connection_with_loops(
     n: u32,
     loops: &[Vec<usize>],
 ) -> Result<TrivialConnection, FieldsError> {
+    trivial_with_weights(conn, singularities, n, loops, None)
+}
+
+/// The cotangent weight `c_e = ½ (cot α_e + cot β_e)` of every edge (`α_e`, `β_e` the corner
+/// angles opposite `e` in its faces; one term on a boundary edge): the ratio `|⋆e| / |e|` of
+/// the circumcentric dual edge to the primal one (MIT DEC course, seed 001). It may be zero or
+/// negative where opposite angles sum to π or more.
+pub fn cotan_edge_weights(conn: &Connection<'_>) -> Vec<f64> {
+    let mesh = conn.mesh();
+    let mut c = vec![0.0; mesh.num_edges()];
+    for h in 0..mesh.num_halfedges() {
+        let opposite = conn.corner_angle(mesh.prev(h));
+        c[mesh.edge(h)] += 0.5 / opposite.tan();
+    }
+    c
+}
+
+/// The trivial connection of [`trivial_connection_with_loops`] with the adjustment measured in
+/// the discrete `L²` norm of dual 1-forms, `Σ_e x_e² / c_e` with the cotangent weights `c_e`
+/// of [`cotan_edge_weights`], instead of the Euclidean norm: `x = diag(c) (A_vᵀ z_v + Rᵀ z_g)`
+/// with the vertex system `A_v diag(c) A_vᵀ = L_cot`, the cotangent Laplacian. On a sphere
+/// `x = ⋆dz` with `L_cot z = b_v`: the rotation form of the conformal change of metric
+/// `e^{2z}` to first order (Crane, Desbrun, Schröder 2010, §5, the Hodge-star weighted
+/// variant), so that under refinement the field approaches the one of the flat-metric method
+/// ([`crate::crossfield::flat_metric_cross_field`]). Where some `c_e ≤ 0` (obtuse pairs) it
+/// is still the unique solution of that form, no longer a minimiser.
+///
+/// # Errors
+/// As [`trivial_connection_with_loops`].
+pub fn trivial_connection_cotan_with_loops(
+    conn: &Connection<'_>,
+    singularities: &[Singularity],
+    n: u32,
+    loops: &[Vec<usize>],
+) -> Result<TrivialConnection, FieldsError> {
+    let c = cotan_edge_weights(conn);
+    trivial_with_weights(conn, singularities, n, loops, Some(&c))
+}
+
+fn trivial_with_weights(
+    conn: &Connection<'_>,
+    singularities: &[Singularity],
+    n: u32,
+    loops: &[Vec<usize>],
+    weights: Option<&[f64]>,
+) -> Result<TrivialConnection, FieldsError> {
     let k = prescribed_indices(conn, singularities, n)?;
     check_closed_connected(conn)?;
     let mesh = conn.mesh();
@@ -310,7 +356,7 @@ pub fn trivial_connection_with_loops(
         b_g.push(TAU * m / n as f64 - hol);
         rows.push(c);
     }
-    let x = least_norm(conn, &b_v, &rows, &b_g)?;
+    let x = least_norm(conn, &b_v, &rows, &b_g, weights)?;
     let transport: Vec<f64> = rho.iter().zip(&x).map(|(r, x)| r + x).collect();
     let field = parallel_field(conn, &transport, n)?;
     verify_indices(conn, &field, &k, "the trivial connection")?;
@@ -388,13 +434,17 @@ fn vertex_rows(conn: &Connection<'_>, x: &[f64]) -> Vec<f64> {
         .collect()
 }
 
-/// The least-norm `x` with `A_v x = b_v` and `rows · x = b_g` (see the module docs).
+/// The least-norm `x` with `A_v x = b_v` and `rows · x = b_g` (see the module docs); with
+/// per-edge weights `c` the solution `x = diag(c) (A_vᵀ z_v + rowsᵀ z_g)` of the constraints
+/// (the minimiser of `Σ x_e² / c_e` when every `c_e > 0`), without them `c = 1`.
 fn least_norm(
     conn: &Connection<'_>,
     b_v: &[f64],
     rows: &[Vec<(usize, f64)>],
     b_g: &[f64],
+    c: Option<&[f64]>,
 ) -> Result<Vec<f64>, FieldsError> {
+    let weight = |e: usize| c.map_or(1.0, |c| c[e]);
     let mesh = conn.mesh();
     let nv = mesh.num_vertices();
     let ne = mesh.num_edges();
@@ -420,10 +470,11 @@ fn least_norm(
         let [a, b] = mesh.edge_vertices(e);
         let (a, b) = (a as usize, b as usize);
         let [sa, sb] = sign[e];
-        t.push(Triplet::new(a, a, sa * sa));
-        t.push(Triplet::new(b, b, sb * sb));
-        t.push(Triplet::new(a, b, sa * sb));
-        t.push(Triplet::new(b, a, sa * sb));
+        let w = weight(e);
+        t.push(Triplet::new(a, a, w * sa * sa));
+        t.push(Triplet::new(b, b, w * sb * sb));
+        t.push(Triplet::new(a, b, w * sa * sb));
+        t.push(Triplet::new(b, a, w * sa * sb));
     }
     let l = SparseColMat::try_new_from_triplets(nv, nv, &t)
         .map_err(|e| FieldsError::Dec(stokes_dec::DecError::LinearAlgebra(format!("{e:?}"))))?;
@@ -434,6 +485,9 @@ fn least_norm(
     let mut x = vec![0.0; ne];
     if ng == 0 {
         vertex_rows_t(conn, &zv0, &mut x);
+        if c.is_some() {
+            x.iter_mut().enumerate().for_each(|(e, v)| *v *= weight(e));
+        }
         return Ok(x);
     }
     let dense_row = |r: &[(usize, f64)]| {
@@ -444,7 +498,12 @@ fn least_norm(
         d
     };
     let row_dense: Vec<Vec<f64>> = rows.iter().map(|r| dense_row(r)).collect();
-    let bcols: Vec<Vec<f64>> = row_dense.iter().map(|d| vertex_rows(conn, d)).collect();
+    // diag(c) rowsᵀ, column by column
+    let row_weighted: Vec<Vec<f64>> = row_dense
+        .iter()
+        .map(|d| d.iter().enumerate().map(|(e, v)| weight(e) * v).collect())
+        .collect();
+    let bcols: Vec<Vec<f64>> = row_weighted.iter().map(|d| vertex_rows(conn, d)).collect();
     let ys: Vec<Vec<f64>> = bcols
         .iter()
         .map(|c| poisson.solve(c))
@@ -455,7 +514,7 @@ fn least_norm(
     let mut rhs = vec![0.0; ng];
     for i in 0..ng {
         for j in 0..ng {
-            s[i][j] = dot(&row_dense[i], &row_dense[j]) - dot(&bcols[i], &ys[j]);
+            s[i][j] = dot(&row_dense[i], &row_weighted[j]) - dot(&bcols[i], &ys[j]);
         }
         rhs[i] = b_g[i] - dot(&bcols[i], &zv0);
     }
@@ -473,7 +532,10 @@ fn least_norm(
         }
     }
     vertex_rows_t(conn, &zv, &mut x);
-    for (j, d) in row_dense.iter().enumerate() {
+    if c.is_some() {
+        x.iter_mut().enumerate().for_each(|(e, v)| *v *= weight(e));
+    }
+    for (j, d) in row_weighted.iter().enumerate() {
         for (a, b) in x.iter_mut().zip(d) {
             *a += zg[j] * b;
         }

@@ -50,6 +50,7 @@ pub mod cycles;
 pub mod harmonic;
 pub mod hodge;
 pub mod holomorphic;
+pub mod real;
 mod snf;
 
 pub use chains::{HomologyBasis, HomologyGenerator, SparseChain, homology_generators_all};
@@ -58,6 +59,9 @@ pub use cycles::{
     EdgePath, TreeCotree, cycle_coordinates, dual_cocycle, fundamental_group_generators,
     homologous, homology_generators, intersection_matrix, optimal_homology_basis,
     shortest_homology_basis, shortest_loops_at, shortest_tree_cotree, tree_cotree, tree_cotree_at,
+};
+pub use real::{
+    RealChain, RealCohomology, combinatorial_laplacian, dual_cocycles, real_cohomology,
 };
 pub use snf::{SmithForm, smith_form};
 #[doc(hidden)]
