@@ -10,7 +10,10 @@ use stokes_complex::io::{Attribute, IoError, MeshData, read_mesh, write_atomic, 
 use stokes_complex::{CellComplex, Embedded, FaceList, SurfaceMesh};
 use stokes_fields::connection::Connection;
 use stokes_fields::crossfield::{flat_metric_cross_field, trivial_connection_any_genus};
-use stokes_fields::direction::{DirectionField, SmoothestOptions, smoothest_field};
+use stokes_fields::direction::{
+    AlignedOptions, DirectionField, SmoothestOptions, curvature_aligned_field, smoothest_field,
+    smoothest_vertex_field,
+};
 use stokes_fields::index::Singularity;
 
 /// How prescribed singularities are realised.
@@ -21,6 +24,16 @@ pub enum MethodArg {
     FlatMetric,
     /// The least-norm trivial connection (Crane, Desbrun, Schröder 2010; any n).
     TrivialConnection,
+}
+
+/// Where the smoothest field lives.
+#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
+pub enum OnArg {
+    /// One direction set per face (face frames; singularities at vertices).
+    Faces,
+    /// One direction set per vertex (vertex frames, cotangent weights; singularities in
+    /// faces).
+    Vertices,
 }
 
 /// Arguments of `stokes crossfield`.
@@ -39,6 +52,15 @@ pub struct CrossfieldArgs {
     /// default without --singularities).
     #[arg(long)]
     smoothest: bool,
+    /// The smoothest field aligned with the principal curvature directions (Knöppel et al.
+    /// 2013, §6: one linear solve (A − 0·M) u = M q, q from the dihedral angles; even n).
+    #[arg(long)]
+    aligned: bool,
+    /// Where the smoothest field lives: faces (default) or vertices. Vertex fields write a
+    /// PLY with the per-vertex `field_angle` (in the vertex frames) and the per-face
+    /// `singularity_index`; --lines and --png need faces.
+    #[arg(long, value_enum, default_value = "faces")]
+    on: OnArg,
     /// The symmetry order n (1 vectors, 2 lines, 4 crosses).
     #[arg(long, default_value_t = 4)]
     n: u32,
@@ -253,6 +275,22 @@ pub fn run(a: &CrossfieldArgs) -> crate::CliResult<()> {
     if a.smoothest && a.singularities.is_some() {
         return Err("--smoothest and --singularities exclude each other".into());
     }
+    if prescribed_or_aligned_on_vertices(a) {
+        return Err(
+            "--on vertices supports the plain smoothest field only (no --singularities, --aligned, --lines or --png)"
+                .into(),
+        );
+    }
+    if a.aligned && a.singularities.is_some() {
+        return Err("--aligned and --singularities exclude each other".into());
+    }
+    if a.aligned && a.n % 2 != 0 {
+        return Err(format!(
+            "--aligned needs an even --n (principal directions are lines), got {}",
+            a.n
+        )
+        .into());
+    }
     let prescribed = a
         .singularities
         .as_deref()
@@ -276,7 +314,21 @@ pub fn run(a: &CrossfieldArgs) -> crate::CliResult<()> {
     let mesh = surface.complex();
     let chi = mesh.euler_characteristic();
     let start = Instant::now();
+    if a.on == OnArg::Vertices {
+        return run_vertices(a, &surface, &conn, &name, start);
+    }
     let (field, method, extra) = match &prescribed {
+        None if a.aligned => {
+            let s = curvature_aligned_field(
+                &conn,
+                surface.positions(),
+                &AlignedOptions {
+                    n: a.n,
+                    ..Default::default()
+                },
+            )?;
+            (s.field, "aligned", json!({"lambda": s.lambda}))
+        }
         None => {
             let s = smoothest_field(
                 &conn,
@@ -391,6 +443,87 @@ pub fn run(a: &CrossfieldArgs) -> crate::CliResult<()> {
         for w in &wrote {
             crate::note!("wrote {w}");
         }
+    }
+    Ok(())
+}
+
+fn prescribed_or_aligned_on_vertices(a: &CrossfieldArgs) -> bool {
+    a.on == OnArg::Vertices
+        && (a.singularities.is_some() || a.aligned || a.lines.is_some() || a.png.is_some())
+}
+
+/// `--on vertices`: the smoothest vertex field, its face singularities, and a PLY.
+fn run_vertices(
+    a: &CrossfieldArgs,
+    surface: &Embedded<SurfaceMesh>,
+    conn: &Connection<'_>,
+    name: &str,
+    start: Instant,
+) -> crate::CliResult<()> {
+    let mesh = surface.complex();
+    let chi = mesh.euler_characteristic();
+    let s = smoothest_vertex_field(
+        conn,
+        &SmoothestOptions {
+            n: a.n,
+            ..Default::default()
+        },
+    )?;
+    let seconds = start.elapsed().as_secs_f64();
+    let indices = s.field.indices(conn)?;
+    let singular = s.field.singularities(conn)?;
+    let out = a
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("crossfield.ply"));
+    let mut data = MeshData::from_surface(surface);
+    data.vertex_attributes = vec![Attribute::new("field_angle", s.field.angles.clone())];
+    data.face_attributes = vec![Attribute::new(
+        "singularity_index",
+        indices.iter().map(|&k| k as f64).collect(),
+    )];
+    write_mesh(&out, &data)?;
+    let sum: i64 = singular.iter().map(|s| s.index as i64).sum();
+    if a.json {
+        let list: Vec<_> = singular
+            .iter()
+            .map(|s| json!({"face": s.face, "index": s.index}))
+            .collect();
+        println!(
+            "{}",
+            json!({
+                "input": name,
+                "method": "smoothest",
+                "on": "vertices",
+                "n": a.n,
+                "vertices": mesh.num_vertices(),
+                "faces": mesh.num_faces(),
+                "euler_characteristic": chi,
+                "singularities": list,
+                "index_sum": sum,
+                "details": {"eigenvalue": s.eigenvalue, "iterations": s.iterations},
+                "seconds": seconds,
+                "wrote": [out.display().to_string()],
+            })
+        );
+    } else {
+        println!(
+            "{name}: {} vertices, {} faces, χ = {chi}; smoothest {}-direction vertex field in {:.3} s",
+            mesh.num_vertices(),
+            mesh.num_faces(),
+            a.n,
+            seconds
+        );
+        let shown: Vec<String> = singular
+            .iter()
+            .map(|s| format!("{}:{}", s.face, s.index))
+            .collect();
+        println!(
+            "singular faces (face:index in 1/{} turns, sum {sum} = nχ): {}",
+            a.n,
+            shown.join(",")
+        );
+        crate::note!("wrote {}", out.display());
     }
     Ok(())
 }

@@ -1535,7 +1535,7 @@ fn dual_order(mesh: &SurfaceMesh, parent: &[u32]) -> Vec<usize> {
 }
 
 /// The coordinates x of the homology class of a 1-cycle in a basis (γ₁, …, γₙ) of H₁ of a
-/// closed orientable surface: [cycle] = Σᵢ xᵢ[γᵢ], solved exactly from the intersection
+/// closed orientable surface: \[cycle\] = Σᵢ xᵢ\[γᵢ\], solved exactly from the intersection
 /// numbers, cycle·γⱼ = Σᵢ xᵢ γᵢ·γⱼ, i.e. x = I⁻ᵀ (cycle·γ) with I the
 /// [`intersection_matrix`] of the basis (unimodular, so x is integral).
 ///

@@ -3,7 +3,7 @@
 //! Two constructions (seed 000, "Hodge Decomposition" and "Algorithm for Random Harmonic
 //! One-form"):
 //!
-//! * [`harmonic_representatives`]: each cohomology class [ω] of a *closed* 1-form has exactly
+//! * [`harmonic_representatives`]: each cohomology class \[ω\] of a *closed* 1-form has exactly
 //!   one harmonic representative h = ω − dη, where d₀ᵀ⋆₁(ω − dη) = 0 (one Poisson solve per
 //!   form, one factorisation for all; [`ExactSolver`]). h has the same periods as ω (dη
 //!   integrates to zero on every cycle). With boundary the Neumann solve gives the harmonic

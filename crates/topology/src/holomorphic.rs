@@ -38,13 +38,13 @@ use stokes_dec::{Calculus, D1, Dim2, Form, Geometry, Primal};
 /// The conjugation data of a harmonic basis (see the [module documentation](self)).
 #[derive(Clone, Debug)]
 pub struct HolomorphicBasis {
-    /// Λ: ⋆ωᵢ = Σⱼ Λ[i][j] ωⱼ.
+    /// Λ: ⋆ωᵢ = Σⱼ Λ\[i\]\[j\] ωⱼ.
     pub conjugation: Vec<Vec<f64>>,
-    /// W[i][j] = ∫_M ωᵢ ∧ ωⱼ (antisymmetric).
+    /// W\[i\]\[j\] = ∫_M ωᵢ ∧ ωⱼ (antisymmetric).
     pub wedge: Vec<Vec<f64>>,
-    /// S[i][j] = ∫_M ωᵢ ∧ ⋆ωⱼ = ⟨ωᵢ, ωⱼ⟩ (symmetric).
+    /// S\[i\]\[j\] = ∫_M ωᵢ ∧ ⋆ωⱼ = ⟨ωᵢ, ωⱼ⟩ (symmetric).
     pub wedge_star: Vec<Vec<f64>>,
-    /// The conjugate forms ⋆ωᵢ = Σⱼ Λ[i][j] ωⱼ (the imaginary parts of φᵢ = ωᵢ + √−1 ⋆ωᵢ).
+    /// The conjugate forms ⋆ωᵢ = Σⱼ Λ\[i\]\[j\] ωⱼ (the imaginary parts of φᵢ = ωᵢ + √−1 ⋆ωᵢ).
     pub conjugates: Vec<Form<D1, Primal>>,
 }
 
