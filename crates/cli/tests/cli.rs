@@ -2137,3 +2137,50 @@ fn harmonic_forms_of_voxel_and_pixel_sets() {
         .contains("surface mesh")
     );
 }
+
+#[test]
+fn crossfield_aligned_and_on_vertices() {
+    // the curvature-aligned cross field on a torus: Σ k = 4χ = 0
+    let torus = stokes_complex::generators::torus(4.0, 1.0, 48, 12).unwrap();
+    let tp = write_surface("cf-aligned-torus.obj", &torus);
+    let v = json(&[
+        "crossfield",
+        "--mesh",
+        tp.to_str().unwrap(),
+        "--smoothest",
+        "--aligned",
+        "--out",
+        tmp("cf-aligned.ply").to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(v["method"], "aligned");
+    assert_eq!(v["index_sum"], 0);
+    // the smoothest vertex field on the built-in cube sphere: singular faces, Σ k = 4χ = 8
+    let ply = tmp("cf-vertices.ply");
+    let v = json(&[
+        "crossfield",
+        "--on",
+        "vertices",
+        "--out",
+        ply.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(v["on"], "vertices");
+    assert_eq!(v["index_sum"], 8);
+    let sing = v["singularities"].as_array().unwrap();
+    assert!(sing.iter().all(|s| s["face"].as_u64().is_some()));
+    let m = io::read_mesh(&ply).unwrap();
+    let k = m.face_attribute("singularity_index").unwrap();
+    assert_eq!(k.iter().sum::<f64>(), 8.0);
+    assert_eq!(
+        m.vertex_attribute("field_angle").unwrap().len(),
+        m.positions.len()
+    );
+    // refused combinations: one line each
+    let e = fails(&["crossfield", "--on", "vertices", "--aligned"]);
+    assert!(e.contains("vertices"), "{e}");
+    let e = fails(&["crossfield", "--aligned", "--n", "3"]);
+    assert!(e.contains("even"), "{e}");
+    let e = fails(&["crossfield", "--aligned", "--singularities", "0:8"]);
+    assert!(e.contains("exclude"), "{e}");
+}
