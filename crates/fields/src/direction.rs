@@ -470,28 +470,37 @@ fn inverse_power(
 pub fn field_energy(conn: &Connection<'_>, field: &DirectionField) -> Result<f64, FieldsError> {
     check_n(field.n)?;
     let nf = conn.mesh().num_faces();
-    if field.angles.len() != nf {
+    check_angles("face field angles", nf, &field.angles)?;
+    let area: f64 = conn.face_areas().iter().sum();
+    Ok(rayleigh_numerator(&dual_edges(conn, field.n), field.n, &field.angles) / area)
+}
+
+/// Errors unless there is one angle per element.
+fn check_angles(what: &'static str, expected: usize, angles: &[f64]) -> Result<(), FieldsError> {
+    if angles.len() != expected {
         return Err(FieldsError::FieldLengthMismatch {
-            what: "face field angles",
-            expected: nf,
-            got: field.angles.len(),
+            what,
+            expected,
+            got: angles.len(),
         });
     }
-    let edges = dual_edges(conn, field.n);
-    let n = field.n as f64;
-    let u: Vec<f64> = field
-        .angles
+    Ok(())
+}
+
+/// uᵀ A u for the unit n-th powers u = e^{i n θ} of the angles, in the real 2 × 2 block
+/// representation of the connection Laplacian `edges`.
+fn rayleigh_numerator(edges: &[DualEdge], n: u32, angles: &[f64]) -> f64 {
+    let n = n as f64;
+    let u: Vec<f64> = angles
         .iter()
         .flat_map(|a| {
             let (s, c) = (n * a).sin_cos();
             [c, s]
         })
         .collect();
-    let mut au = vec![0.0; 2 * nf];
-    apply(&edges, &u, &mut au);
-    let e: f64 = u.iter().zip(&au).map(|(a, b)| a * b).sum();
-    let area: f64 = conn.face_areas().iter().sum();
-    Ok(e / area)
+    let mut au = vec![0.0; u.len()];
+    apply(edges, &u, &mut au);
+    u.iter().zip(&au).map(|(a, b)| a * b).sum()
 }
 
 /// The curvature guidance of [`aligned_field`]: per face the `n`-th power representation
@@ -896,25 +905,7 @@ pub fn vertex_field_energy(
 ) -> Result<f64, FieldsError> {
     check_n(field.n)?;
     let nv = conn.mesh().num_vertices();
-    if field.angles.len() != nv {
-        return Err(FieldsError::FieldLengthMismatch {
-            what: "vertex field angles",
-            expected: nv,
-            got: field.angles.len(),
-        });
-    }
-    let edges = primal_edges(conn, field.n);
-    let n = field.n as f64;
-    let u: Vec<f64> = field
-        .angles
-        .iter()
-        .flat_map(|a| {
-            let (s, c) = (n * a).sin_cos();
-            [c, s]
-        })
-        .collect();
-    let mut au = vec![0.0; 2 * nv];
-    apply(&edges, &u, &mut au);
-    let e: f64 = u.iter().zip(&au).map(|(a, b)| a * b).sum();
+    check_angles("vertex field angles", nv, &field.angles)?;
+    let e = rayleigh_numerator(&primal_edges(conn, field.n), field.n, &field.angles);
     Ok(e / vertex_areas(conn).iter().sum::<f64>())
 }
