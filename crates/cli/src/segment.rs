@@ -66,6 +66,10 @@ pub struct SegmentArgs {
     /// NN-th λ (a scale space).
     #[arg(long, value_name = "PREFIX")]
     pub scale_space: Option<PathBuf>,
+    /// Also draw the result as a PNG: the label image beside the input for images; with
+    /// --mesh the surface with its faces coloured by region.
+    #[arg(long, value_name = "FILE.png")]
+    pub png: Option<PathBuf>,
     /// Print one JSON object on stdout (no progress bar).
     #[arg(long)]
     pub json: bool,
@@ -117,6 +121,13 @@ fn run_mesh(a: &SegmentArgs, path: &std::path::Path) -> crate::CliResult<()> {
     written.push(out.display().to_string());
     if let Some(p) = &a.edges {
         io::write_mesh(p, &crate::mesh_denoise::v_mesh(&input.data, &r))?;
+        written.push(p.display().to_string());
+    }
+    if let Some(p) = &a.png {
+        let colors: Vec<[f64; 3]> = s.labels.iter().map(|&l| segment::label_colour(l)).collect();
+        let picture = MeshData::new(r.positions.clone(), input.data.faces.clone());
+        let img = crate::render::render(&picture, Some(&colors), &crate::render::Style::default());
+        stokes_complex::raster::write_image(p, &img, 8)?;
         written.push(p.display().to_string());
     }
     if a.json {
@@ -211,8 +222,13 @@ pub fn run(a: &SegmentArgs) -> crate::CliResult<()> {
 
     // all computed: write everything
     let mut written = Vec::new();
-    write_image(&out_path, &segment::label_image(&seg.labels, w, h)?, 8)?;
+    let labels = segment::label_image(&seg.labels, w, h)?;
+    write_image(&out_path, &labels, 8)?;
     written.push(out_path.display().to_string());
+    if let Some(p) = &a.png {
+        write_image(p, &side_by_side(&problem.image, &labels)?, 8)?;
+        written.push(p.display().to_string());
+    }
     if let Some(p) = &a.denoised {
         write_image(p, &r.u, 8)?;
         written.push(p.display().to_string());
@@ -269,4 +285,27 @@ pub fn run(a: &SegmentArgs) -> crate::CliResult<()> {
         crate::note!("wrote {p}");
     }
     Ok(())
+}
+
+/// Two images of the same height side by side (grey ones as RGB).
+fn side_by_side(
+    left: &stokes_complex::Image,
+    right: &stokes_complex::Image,
+) -> crate::CliResult<stokes_complex::Image> {
+    let h = left.height().max(right.height());
+    let w = left.width() + right.width();
+    let mut rgb = vec![1.0; 3 * w * h];
+    let mut ox = 0;
+    for img in [left, right] {
+        let c = img.channels();
+        for y in 0..img.height() {
+            for x in 0..img.width() {
+                for k in 0..3 {
+                    rgb[3 * (ox + x + w * y) + k] = img.get(x, y, k.min(c - 1));
+                }
+            }
+        }
+        ox += img.width();
+    }
+    Ok(stokes_complex::Image::new(w, h, 3, rgb)?)
 }

@@ -1683,15 +1683,19 @@ fn mesh_denoise_and_segment_on_the_noisy_cube() {
         assert!(d < 0.5 * h, "a vertex moved {d} on an already smooth mesh");
     }
     // segmentation of the denoised cube: its six sides
+    let picture = tmp("segments-mesh.png");
     let s = json(&[
         "segment",
         "--mesh",
         out1.to_str().unwrap(),
         "--out",
         labels.to_str().unwrap(),
+        "--png",
+        picture.to_str().unwrap(),
         "--json",
     ]);
     assert_eq!(s["regions"], 6, "{s}");
+    assert!(std::fs::read(&picture).unwrap().starts_with(b"\x89PNG"));
     let l = io::read_mesh(&labels).unwrap();
     let lab = l.face_attribute("label").unwrap();
     assert_eq!(lab.len(), 3072);
