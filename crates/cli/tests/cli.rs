@@ -1354,46 +1354,23 @@ fn ricci_on_files_and_its_errors() {
     // errors: one line each, with the numbers
     let e = fails(&["ricci", "--mesh", sphere.to_str().unwrap(), "--out", o]);
     assert!(e.contains("χ = 2"), "{e}");
-    let e = fails(&[
-        "ricci",
-        "--mesh",
-        torus.to_str().unwrap(),
-        "--cones",
-        "0:1",
-        "--out",
-        o,
-    ]);
-    assert!(e.contains("Gauss–Bonnet"), "{e}");
-    let e = fails(&[
-        "ricci",
-        "--mesh",
-        torus.to_str().unwrap(),
-        "--cones",
-        "99999:1,0:-1",
-        "--out",
-        o,
-    ]);
-    assert!(e.contains("99999"), "{e}");
-    let e = fails(&[
-        "ricci",
-        "--mesh",
-        torus.to_str().unwrap(),
-        "--cones",
-        "0;1",
-        "--out",
-        o,
-    ]);
-    assert!(e.contains("VERTEX:VALUE"), "{e}");
-    let e = fails(&[
-        "ricci",
-        "--mesh",
-        torus.to_str().unwrap(),
-        "--cones",
-        "0:4,1:-4",
-        "--out",
-        o,
-    ]);
-    assert!(e.contains("cone angle"), "{e}");
+    for (cones, expected) in [
+        ("0:1", "Gauss–Bonnet"),
+        ("99999:1,0:-1", "99999"),
+        ("0;1", "VERTEX:VALUE"),
+        ("0:4,1:-4", "cone angle"),
+    ] {
+        let e = fails(&[
+            "ricci",
+            "--mesh",
+            torus.to_str().unwrap(),
+            "--cones",
+            cones,
+            "--out",
+            o,
+        ]);
+        assert!(e.contains(expected), "{cones}: {e}");
+    }
 }
 
 fn write_surface(name: &str, s: &stokes_complex::Embedded<stokes_complex::SurfaceMesh>) -> PathBuf {
