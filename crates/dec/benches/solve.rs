@@ -8,7 +8,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use faer::sparse::{SparseColMat, Triplet};
 use std::hint::black_box;
 use stokes_dec::cotan;
-use stokes_dec::solve::SpdSolver;
+use stokes_dec::solve::{Factorization, Ordering, SpdSolver};
 
 fn torus_system(n_major: usize, n_minor: usize, t: f64) -> SparseColMat<usize, f64> {
     let mesh = stokes_complex::generators::torus(1.0, 0.3, n_major, n_minor).expect("torus");
@@ -106,10 +106,39 @@ fn bench_system(c: &mut Criterion, name: &str, a: &SparseColMat<usize, f64>) {
     g.finish();
 }
 
+/// AMD against nested dissection ([`Ordering::NestedDissection`]), end to end (ordering,
+/// symbolic, numeric, solve), with nnz(L) of each.
+fn bench_orderings(c: &mut Criterion, name: &str, a: &SparseColMat<usize, f64>) {
+    let b: Vec<f64> = (0..a.nrows())
+        .map(|i| ((i * 7919) % 1000) as f64 / 1000.0)
+        .collect();
+    let mut g = c.benchmark_group(format!("{name}_ordering"));
+    g.sample_size(10);
+    for (label, ord) in [("amd", Ordering::Amd), ("nd", Ordering::NestedDissection)] {
+        let s = SpdSolver::with_ordering(a, Factorization::Llt, ord).expect("factor");
+        eprintln!("{name} {label}: nnz(L) = {}", s.factor_len());
+        g.bench_function(format!("{label}: analyse + factor + solve"), |bench| {
+            bench.iter(|| {
+                let s = SpdSolver::with_ordering(black_box(a), Factorization::Llt, ord)
+                    .expect("factor");
+                s.solve(&b).expect("solve")
+            })
+        });
+    }
+    g.bench_function("nd ordering alone", |bench| {
+        bench.iter(|| stokes_dec::ordering::nested_dissection(black_box(a).symbolic()))
+    });
+    g.finish();
+}
+
 fn benches(c: &mut Criterion) {
     faer::set_global_parallelism(faer::Par::Seq);
-    bench_system(c, "torus_1m_M_plus_tL", &torus_system(1000, 500, 1e-3));
-    bench_system(c, "grid_1024_5point", &grid_laplacian(1024));
+    let torus = torus_system(1000, 500, 1e-3);
+    bench_orderings(c, "torus_1m_M_plus_tL", &torus);
+    bench_system(c, "torus_1m_M_plus_tL", &torus);
+    let grid = grid_laplacian(1024);
+    bench_orderings(c, "grid_1024_5point", &grid);
+    bench_system(c, "grid_1024_5point", &grid);
 }
 
 criterion_group!(solve_benches, benches);

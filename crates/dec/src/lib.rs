@@ -97,6 +97,7 @@ pub mod lie;
 mod matrix;
 mod named;
 mod operator;
+pub mod ordering;
 pub mod solve;
 pub mod spectrum;
 pub mod wedge;

@@ -44,13 +44,18 @@ const PAR: Par = Par::Seq;
 /// "No index" in the index maps.
 const NONE: usize = usize::MAX;
 
-/// The elimination order of a factorisation (the public constructors always use AMD).
-#[derive(Clone, Copy, Debug)]
-enum Ordering {
-    /// Approximate minimum degree, fill-reducing.
+/// The fill-reducing elimination order of a factorisation ([`SpdSolver::new`] and the other
+/// constructors use AMD; [`SpdSolver::with_ordering`] chooses).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Ordering {
+    /// Approximate minimum degree (faer's AMD), fill-reducing. The default.
+    #[default]
     Amd,
-    /// The natural order 0, 1, …, n − 1 (tests: pivots keep their row numbers).
-    #[cfg_attr(not(test), allow(dead_code))]
+    /// Nested dissection by BFS level-set separators
+    /// ([`crate::ordering::nested_dissection`]): less fill than AMD on long or periodic
+    /// meshes (tori), computed in `O(nnz log n)`.
+    NestedDissection,
+    /// The natural order 0, 1, …, n − 1 (pivots keep their row numbers; much fill).
     Natural,
 }
 
@@ -257,6 +262,20 @@ impl SpdSolver {
         Self::build(a.as_ref(), f, Ordering::Amd, SupernodalThreshold::AUTO)
     }
 
+    /// Like [`with_factorization`](Self::with_factorization), with the fill-reducing
+    /// ordering chosen by `ordering` ([`Ordering::Amd`] gives exactly
+    /// [`with_factorization`](Self::with_factorization)).
+    ///
+    /// # Errors
+    /// As [`with_factorization`](Self::with_factorization).
+    pub fn with_ordering(
+        a: &SparseColMat<usize, f64>,
+        f: Factorization,
+        ordering: Ordering,
+    ) -> Result<Self, DecError> {
+        Self::build(a.as_ref(), f, ordering, SupernodalThreshold::AUTO)
+    }
+
     /// The constructor behind the public ones, with the ordering and the kernel choice open
     /// (the tests force both kernels).
     fn build(
@@ -284,14 +303,19 @@ impl SpdSolver {
         // The natural order goes in as a custom identity permutation: faer's `Identity`
         // ordering skips the extraction of the lower triangle and would read both triangles.
         let n = pattern.ncols();
-        let identity: Vec<usize> = match ordering {
-            Ordering::Amd => Vec::new(),
-            Ordering::Natural => (0..n).collect(),
+        let (fwd, inv): (Vec<usize>, Vec<usize>) = match ordering {
+            Ordering::Amd => (Vec::new(), Vec::new()),
+            Ordering::Natural => ((0..n).collect(), (0..n).collect()),
+            Ordering::NestedDissection => {
+                let fwd = crate::ordering::nested_dissection(pattern.as_ref())?;
+                let inv = crate::ordering::inverse(&fwd);
+                (fwd, inv)
+            }
         };
         let symmetric_ordering = match ordering {
             Ordering::Amd => SymmetricOrdering::Amd,
-            Ordering::Natural => {
-                SymmetricOrdering::Custom(PermRef::new_checked(&identity, &identity, n))
+            Ordering::Natural | Ordering::NestedDissection => {
+                SymmetricOrdering::Custom(PermRef::new_checked(&fwd, &inv, n))
             }
         };
         let symbolic = factorize_symbolic_cholesky(
@@ -974,6 +998,19 @@ impl DirichletSystem {
     /// fixed index out of range or repeated; [`DecError::NonFinite`] for a non-finite value;
     /// [`DecError::NotPositiveDefinite`] if `A_II` is not positive definite.
     pub fn new(a: &SparseColMat<usize, f64>, fixed: &[usize]) -> Result<Self, DecError> {
+        Self::with_ordering(a, fixed, Ordering::Amd)
+    }
+
+    /// Like [`new`](Self::new), with the fill-reducing ordering of `A_II` chosen by
+    /// `ordering` ([`Ordering::Amd`] gives exactly [`new`](Self::new)).
+    ///
+    /// # Errors
+    /// As [`new`](Self::new).
+    pub fn with_ordering(
+        a: &SparseColMat<usize, f64>,
+        fixed: &[usize],
+        ordering: Ordering,
+    ) -> Result<Self, DecError> {
         check_square(a.symbolic())?;
         let n = a.ncols();
         let mut local = vec![0usize; n];
@@ -1033,7 +1070,7 @@ impl DirichletSystem {
             Some(SpdSolver::analyse(
                 pattern,
                 Factorization::Llt,
-                Ordering::Amd,
+                ordering,
                 SupernodalThreshold::AUTO,
             )?)
         } else {

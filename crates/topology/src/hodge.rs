@@ -50,7 +50,7 @@ use crate::TopologyError;
 use faer::sparse::SparseColMat;
 use std::sync::Arc;
 use stokes_complex::CellComplex;
-use stokes_dec::solve::DirichletSystem;
+use stokes_dec::solve::{DirichletSystem, Ordering};
 use stokes_dec::{
     Calculus, D0, D1, D2, DecError, Dimension, Form, Geometry, InDim, Matrix, Primal,
 };
@@ -142,6 +142,10 @@ fn dot_weighted(a: &[f64], w: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(w).zip(b).map(|((x, w), y)| x * w * y).sum()
 }
 
+/// Above this many vertices the exact part's Laplacian is ordered by nested dissection
+/// instead of AMD.
+const ND_THRESHOLD: usize = 50_000;
+
 /// Solves `d₀ᵀ⋆₁d₀ η = d₀ᵀ⋆₁ω` for the exact part of 1-forms (see the [module
 /// documentation](self)): one factorisation, reused for every form.
 ///
@@ -180,7 +184,14 @@ where
                 pins[c as usize] = v;
             }
         }
-        let system = DirichletSystem::new(&l, &pins)
+        // nested dissection beats AMD end to end on large meshes (1M-triangle torus: less
+        // fill, a faster factorisation, see stokes-dec's solve bench)
+        let ordering = if l.nrows() > ND_THRESHOLD {
+            Ordering::NestedDissection
+        } else {
+            Ordering::Amd
+        };
+        let system = DirichletSystem::with_ordering(&l, &pins, ordering)
             .map_err(|e| explain(e, &star1, "exact part (d₀ᵀ⋆₁d₀ η = d₀ᵀ⋆₁ω)"))?;
         // ⋆₀-weighted means where the component's ⋆₀ has a positive sum, plain means otherwise
         let star0 = diagonal_of(calc, "star0").unwrap_or_else(|_| vec![1.0; calc.num_cells(0)]);
