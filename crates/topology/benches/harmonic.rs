@@ -6,13 +6,11 @@
 //! full Hodge decomposition of one random 1-form (two factorisations, eight solves with the
 //! refinement step).
 //!
-//! Measured on the shared 2-core machine under a load average of about 4 (so pessimistic):
-//! basis from cohomology of the 1M-triangle torus 3.11 s median (generators + slicing
-//! 0.11 s, Laplacian + pinned Cholesky 2.46 s of which the factorisation is ~2.3 s, the two
-//! representatives with residuals 0.54 s); Hodge decomposition of one form on a 100k-triangle
-//! torus, setup included, 0.34 s. The sparse Cholesky of the 500k-vertex Laplacian dominates
-//! (symbolic + numeric 1.6 s unloaded in the faer measurements of the design notes), so the
-//! 2 s target is met only on an idle machine, if at all.
+//! Measured on the shared 2-core machine under load (so pessimistic): basis from cohomology of
+//! the 1M-triangle torus 1.86 s median with the nested-dissection ordering that
+//! `ExactSolver` uses above 50k vertices (3.11 s with AMD); Hodge decomposition of one form on
+//! a 100k-triangle torus, setup included, 0.32 s. The breakdown group below still factors
+//! with AMD (through `DirichletSystem::new`) for comparison.
 //!
 //! A one-off stage breakdown is printed to stderr before the measurements (set
 //! `STOKES_BENCH_BREAKDOWN_ONLY=1` to print only that).
