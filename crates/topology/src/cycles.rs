@@ -452,6 +452,19 @@ impl TreeCotree {
             })
             .collect())
     }
+
+    /// The loops based at `root` of the leftover edges in `root`'s tree (untrimmed: each runs
+    /// root → a, the edge a → b, b → root).
+    fn loops_rooted_at(&self, mesh: &SurfaceMesh, root: usize) -> Vec<EdgePath> {
+        self.leftover
+            .iter()
+            .filter(|&&e| self.root[mesh.edge_vertices(e)[0] as usize] as usize == root)
+            .map(|&e| {
+                let [a, b] = mesh.edge_vertices(e);
+                self.join(mesh, e, a as usize, b as usize, root)
+            })
+            .collect()
+    }
 }
 
 /// Breadth-first primal forest: roots taken in the given order first, then every other
@@ -744,15 +757,7 @@ pub fn fundamental_group_generators(
         return Err(TopologyError::UnreferencedVertex { vertex: base });
     }
     let tc = build_bfs(mesh, Some(base))?;
-    Ok(tc
-        .leftover
-        .iter()
-        .filter(|&&e| tc.root[mesh.edge_vertices(e)[0] as usize] as usize == base)
-        .map(|&e| {
-            let [a, b] = mesh.edge_vertices(e);
-            tc.join(mesh, e, a as usize, b as usize, base)
-        })
-        .collect())
+    Ok(tc.loops_rooted_at(mesh, base))
 }
 
 fn check_lengths(mesh: &SurfaceMesh, edge_lengths: &[f64]) -> Result<(), TopologyError> {
@@ -883,15 +888,7 @@ pub fn shortest_loops_at(
     root: usize,
 ) -> Result<Vec<EdgePath>, TopologyError> {
     let tc = shortest_tree_cotree(mesh, edge_lengths, root)?;
-    Ok(tc
-        .leftover
-        .iter()
-        .filter(|&&e| tc.root[mesh.edge_vertices(e)[0] as usize] as usize == root)
-        .map(|&e| {
-            let [a, b] = mesh.edge_vertices(e);
-            tc.join(mesh, e, a as usize, b as usize, root)
-        })
-        .collect())
+    Ok(tc.loops_rooted_at(mesh, root))
 }
 
 /// The dual node above face `f` in a dual forest given by parent edges: the face across the
