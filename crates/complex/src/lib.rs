@@ -16,6 +16,10 @@
 //! | [`DigitalSurface`] | the boundary of a voxel set as a closed quad surface |
 //! | [`Embedded`] | any of them with vertex positions |
 //!
+//! Where a complex fails to be a manifold (with boundary), orientation aside, is found from
+//! local links: [`BinaryVolume::manifold_defects`], [`SimplicialComplex::link_defects`],
+//! [`PolygonComplex::manifold_defects`].
+//!
 //! Readers and writers for OBJ, PLY, OFF, MEDIT `.mesh`, Matrix Market and DGtal `.vol` are in
 //! [`io`]; PNG/PGM/PPM images behind the `image` feature; Delaunay triangulations behind the
 //! `delaunay` feature; the standard spaces in [`generators`].
@@ -45,6 +49,7 @@ pub mod generators;
 mod geometry;
 mod incidence;
 pub mod io;
+mod manifold;
 mod polygonal;
 pub mod raster;
 mod simplicial;
@@ -59,6 +64,7 @@ pub use error::ComplexError;
 pub use faces::FaceList;
 pub use geometry::{EdgeLengths, Embedded, Embedding, check_finite};
 pub use incidence::Incidence;
+pub use manifold::{LinkDefect, SurfaceDefect, VoxelDefect};
 pub use polygonal::PolygonComplex;
 pub use raster::Image;
 pub use simplicial::SimplicialComplex;
