@@ -4,9 +4,7 @@ use crate::input::{Input, InputArgs};
 use clap::Args;
 use serde_json::{Value, json};
 use stokes_complex::io::MeshData;
-use stokes_complex::{
-    Adjacency, CellComplex, ComplexError, DigitalSurface, PolygonComplex, SurfaceMesh,
-};
+use stokes_complex::{Adjacency, CellComplex, DigitalSurface, PolygonComplex};
 
 /// Arguments of `stokes info`.
 #[derive(Args, Debug)]
@@ -24,6 +22,17 @@ pub struct InfoArgs {
 
 /// At most this many offending elements are listed per kind of problem.
 const LIST: usize = 10;
+
+/// Appends the first [`LIST`] defects, one line each, and a count of the rest.
+fn list<D: std::fmt::Display>(problems: &mut Vec<String>, defects: &[D], what: &str) {
+    problems.extend(defects.iter().take(LIST).map(|d| d.to_string()));
+    if defects.len() > LIST {
+        problems.push(format!(
+            "{} {what} in all; the first {LIST} are listed",
+            defects.len()
+        ));
+    }
+}
 
 /// The summary every complex gets from the trait alone.
 fn summary<C: CellComplex>(c: &C) -> serde_json::Map<String, Value> {
@@ -67,12 +76,12 @@ fn mesh_report(mesh: &MeshData) -> crate::CliResult<serde_json::Map<String, Valu
         let c = mesh.to_simplicial()?;
         let mut m = summary(&c);
         let o = c.orientation();
-        if let Some(f) = o.branching_facet {
-            problems.push(format!(
-                "non-manifold triangle {:?}: in more than two tetrahedra",
-                c.cell_vertices(2, f)
-            ));
-        }
+        let defects = c.link_defects()?;
+        list(
+            &mut problems,
+            &defects,
+            "simplices whose links are not spheres, disks, circles or arcs",
+        );
         if let Some(f) = o.inconsistent_facet {
             problems.push(format!(
                 "inconsistent orientation at triangle {:?}",
@@ -80,7 +89,7 @@ fn mesh_report(mesh: &MeshData) -> crate::CliResult<serde_json::Map<String, Valu
             ));
         }
         m.insert("kind".into(), json!("tetrahedral"));
-        (m, o.branching_facet.is_none())
+        (m, defects.is_empty())
     } else {
         let c = PolygonComplex::new(mesh.positions.len(), &mesh.faces)?;
         let mut m = summary(&c);
@@ -90,32 +99,18 @@ fn mesh_report(mesh: &MeshData) -> crate::CliResult<serde_json::Map<String, Valu
             "polygon surface"
         };
         m.insert("kind".into(), json!(kind));
-        let manifold = match SurfaceMesh::new(mesh.positions.len(), &mesh.faces) {
-            Ok(_) => true,
-            Err(
-                e @ (ComplexError::NonManifoldEdge { .. }
-                | ComplexError::NonManifoldVertex { .. }
-                | ComplexError::InconsistentOrientation { .. }),
-            ) => {
-                problems.push(e.to_string());
-                false
-            }
-            Err(e) => return Err(e.into()),
-        };
-        // every branching edge, not only the first the surface constructor met
-        let counts = c.coface_counts(1);
-        let branching: Vec<_> = (0..c.num_cells(1)).filter(|&e| counts[e] > 2).collect();
-        if branching.len() > 1 {
+        // a surface whatever the orientation of its faces: that is `consistently_oriented`
+        let defects = c.manifold_defects();
+        list(&mut problems, &defects, "non-manifold edges and vertices");
+        let o = c.orientation();
+        if let (Some(e), None) = (o.inconsistent_facet, o.branching_facet) {
+            let [a, b] = c.edges()[e];
             problems.push(format!(
-                "{} edges are in more than two faces (first: {:?})",
-                branching.len(),
-                branching
-                    .iter()
-                    .take(LIST)
-                    .map(|&e| c.edges()[e])
-                    .collect::<Vec<_>>()
+                "inconsistent orientation: the two faces at edge ({a}, {b}) traverse it in the \
+                 same direction"
             ));
         }
+        let manifold = defects.is_empty();
         (m, manifold)
     };
     if !unref.is_empty() {
@@ -153,17 +148,23 @@ pub fn run(a: &InfoArgs) -> crate::CliResult<()> {
             m.insert("kind".into(), json!("voxel set"));
             m.insert("size".into(), json!(vol.size));
             m.insert("voxels".into(), json!(bin.count()));
-            // the solid closure is a manifold with boundary only without edge/corner contacts;
             // its boundary surface is always made a manifold by the (6,18) convention
             let surf = DigitalSurface::new(&bin, vol.spacing, Adjacency::Object6)?;
             let mut s = summary(&surf);
             s.insert("kind".into(), json!("digital surface (6,18)"));
             s.insert("manifold".into(), json!(true));
             m.insert("surface".into(), Value::Object(s));
-            m.insert(
-                "manifold".into(),
-                json!(solid.orientation().branching_facet.is_none()),
+            // the union of the closed voxels, whose edge and corner contacts the surface's
+            // convention hides
+            let defects = bin.manifold_defects();
+            let mut problems = Vec::new();
+            list(
+                &mut problems,
+                &defects,
+                "non-manifold lattice edges and vertices",
             );
+            m.insert("manifold".into(), json!(defects.is_empty()));
+            m.insert("problems".into(), json!(problems));
             (name.clone(), m)
         }
     };
