@@ -102,7 +102,8 @@ fn dirty_meshes_are_reported_not_fatal() {
             .iter()
             .any(|p| p.as_str().unwrap().contains("non-manifold edge (1, 2)"))
     );
-    // a command that needs a surface would refuse it; info exits 0
+    // inconsistently oriented faces: a surface nonetheless (a command that needs an oriented
+    // surface would refuse it; info exits 0)
     let p2 = tmp("flipped.obj");
     std::fs::write(
         &p2,
@@ -110,7 +111,7 @@ fn dirty_meshes_are_reported_not_fatal() {
     )
     .unwrap();
     let v = json(&["info", "--mesh", p2.to_str().unwrap(), "--json"]);
-    assert_eq!(v["manifold"], false);
+    assert_eq!(v["manifold"], true);
     assert_eq!(v["consistently_oriented"], false);
 }
 
