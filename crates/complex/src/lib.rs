@@ -18,7 +18,8 @@
 //!
 //! Readers and writers for OBJ, PLY, OFF, MEDIT `.mesh`, Matrix Market and DGtal `.vol` are in
 //! [`io`]; PNG/PGM/PPM images behind the `image` feature; Delaunay triangulations behind the
-//! `delaunay` feature; the standard spaces in [`generators`].
+//! `delaunay` feature; the standard spaces in [`generators`]; mesh repair (welding, non-manifold
+//! splitting, orientation, hole filling) in [`repair`](mod@repair).
 //!
 //! ```
 //! use stokes_complex::{generators, CellComplex, check_boundary_of_boundary};
@@ -47,6 +48,7 @@ mod incidence;
 pub mod io;
 mod polygonal;
 pub mod raster;
+pub mod repair;
 mod simplicial;
 mod surface;
 
@@ -61,5 +63,6 @@ pub use geometry::{EdgeLengths, Embedded, Embedding, check_finite};
 pub use incidence::Incidence;
 pub use polygonal::PolygonComplex;
 pub use raster::Image;
+pub use repair::{RepairOptions, RepairReport, Repaired, repair};
 pub use simplicial::SimplicialComplex;
 pub use surface::{NONE, SurfaceMesh};
