@@ -32,6 +32,7 @@ mod operator;
 mod plot;
 mod progress;
 mod render;
+mod repair;
 mod ricci;
 mod segment;
 mod spectrum;
@@ -58,6 +59,17 @@ enum Command {
     /// Convert a mesh between OBJ, PLY, OFF and MEDIT .mesh (by extension).
     #[command(after_help = "Example: stokes convert --mesh bunny.obj --out bunny.ply")]
     Convert(convert::ConvertArgs),
+    /// Repair a dirty mesh (a raw scan) into a manifold every surface command takes: weld
+    /// duplicate vertices (with --weld), drop degenerate and duplicate faces, split
+    /// non-manifold edges and vertices by duplicating them per fan of faces, remove small
+    /// components (--min-component), fill small holes (--fill-holes), orient each orientable
+    /// component consistently. Vertex positions never move.
+    #[command(
+        after_help = "Example: stokes repair --mesh scan.ply --out fixed.ply\n\
+        Example: stokes repair --mesh scan.obj --out fixed.obj --weld 1e-6 --min-component 10 --fill-holes 8 --json\n\
+        Example: stokes repair --mesh scan.off --out fixed.off --maps maps.json"
+    )]
+    Repair(repair::RepairArgs),
     /// Write a DEC operator (d, Hodge stars, codifferentials, Laplacians, mass, ...) as a
     /// Matrix Market file; rows and columns are indexed by cells in file order.
     #[command(
@@ -181,6 +193,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Info(a) => info::run(&a),
         Command::Convert(a) => convert::run(&a),
+        Command::Repair(a) => repair::run(&a),
         Command::Operator(a) => operator::run(&a),
         Command::Spectrum(a) => spectrum::run(&a),
         Command::Denoise(a) => denoise::run(&a),
