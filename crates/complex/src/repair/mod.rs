@@ -228,6 +228,7 @@ pub fn repair(mesh: &MeshData, opts: &RepairOptions) -> Result<Repaired, IoError
             }
             .into());
         }
+        Some(0.0) => weld::weld(&mesh.positions, 0.0),
         Some(t) => {
             let (_, diag) = weld::bounds(&mesh.positions);
             weld::weld(&mesh.positions, t * diag)

@@ -480,6 +480,11 @@ fn welding_does_not_chain() {
     assert_eq!(weld::weld(&p, 1.0), vec![0, 0, 2, 2]);
     assert_eq!(weld::weld(&p, 0.5), vec![0, 1, 2, 3]);
     assert_eq!(weld::weld(&p, 2.0), vec![0, 0, 0, 0]);
+    // the diagonal of huge coordinates does not overflow
+    let big = [[1e200, 0.0, 0.0], [-1e200, 0.0, 0.0], [-1e200, 1e184, 0.0]];
+    let (_, diag) = weld::bounds(&big);
+    assert!((diag / 2e200 - 1.0).abs() < 1e-12, "{diag}");
+    assert_eq!(weld::weld(&big, 1e-12 * diag), vec![0, 1, 1]);
 }
 
 #[test]

@@ -75,5 +75,14 @@ pub(super) fn bounds(positions: &[[f64; 3]]) -> ([f64; 3], f64) {
             hi[k] = hi[k].max(p[k]);
         }
     }
-    (lo, dist2(&lo, &hi).sqrt())
+    // scaled, so that squaring cannot overflow for large coordinates
+    let e: [f64; 3] = std::array::from_fn(|k| hi[k] - lo[k]);
+    let m = e[0].max(e[1]).max(e[2]);
+    if m == 0.0 || !m.is_finite() {
+        return (lo, m);
+    }
+    (
+        lo,
+        m * e.iter().map(|x| (x / m) * (x / m)).sum::<f64>().sqrt(),
+    )
 }
