@@ -1,7 +1,9 @@
 //! Benchmarks of the foundation: building a triangle surface with full connectivity from an
 //! index list, and reading binary PLY. Targets (issue "Workspace, generic cell complexes"):
 //! 1M triangles in under 0.5 s on one core with under 150 bytes per triangle; a 1M-triangle
-//! binary PLY read in under 0.5 s.
+//! binary PLY read in under 0.5 s. `repair_1m`: [`stokes_complex::repair`] on the same torus
+//! made dirty (every 7th face reversed, every 50th face repeated, a fin of three faces on
+//! every 1000th edge), the figure of docs/repair.md.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -58,5 +60,52 @@ fn read_ply(c: &mut Criterion) {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-criterion_group!(benches, build_surface, read_ply);
+/// The 1M-triangle torus with reversed faces, repeated faces and fins (non-manifold edges).
+fn dirty_torus_1m() -> MeshData {
+    let m = torus_1m();
+    let tris: Vec<[u32; 3]> = (0..m.faces.len())
+        .map(|f| {
+            let v = m.faces.face(f);
+            [v[0], v[1], v[2]]
+        })
+        .collect();
+    let mut positions = m.positions.clone();
+    let mut faces = FaceList::new();
+    for (f, t) in tris.iter().enumerate() {
+        if f % 7 == 0 {
+            faces.push(&[t[0], t[2], t[1]]);
+        } else {
+            faces.push(t);
+        }
+        if f % 50 == 0 {
+            faces.push(t);
+        }
+        if f % 1000 == 0 {
+            // a fin: a new vertex above edge (t0, t1), making that edge non-manifold
+            let (a, b) = (positions[t[0] as usize], positions[t[1] as usize]);
+            positions.push([
+                0.5 * (a[0] + b[0]),
+                0.5 * (a[1] + b[1]),
+                0.5 * (a[2] + b[2]) + 0.01,
+            ]);
+            faces.push(&[t[0], t[1], (positions.len() - 1) as u32]);
+        }
+    }
+    MeshData::new(positions, faces)
+}
+
+fn repair_dirty(c: &mut Criterion) {
+    let dirty = dirty_torus_1m();
+    let opts = stokes_complex::RepairOptions::default();
+    let r = stokes_complex::repair(&dirty, &opts).expect("repair");
+    eprintln!("repair of {} faces: {:?}", dirty.faces.len(), r.report);
+    let mut g = c.benchmark_group("repair_1m");
+    g.sample_size(10);
+    g.bench_function("repair (defaults)", |b| {
+        b.iter(|| stokes_complex::repair(black_box(&dirty), &opts).expect("repair"))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, build_surface, read_ply, repair_dirty);
 criterion_main!(benches);

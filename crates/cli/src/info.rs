@@ -3,8 +3,9 @@
 use crate::input::{Input, InputArgs};
 use clap::Args;
 use serde_json::{Value, json};
+use std::collections::HashMap;
 use stokes_complex::io::MeshData;
-use stokes_complex::{Adjacency, CellComplex, DigitalSurface, PolygonComplex};
+use stokes_complex::{Adjacency, CellComplex, DigitalSurface, FaceList, PolygonComplex};
 
 /// Arguments of `stokes info`.
 #[derive(Args, Debug)]
@@ -32,6 +33,43 @@ fn list<D: std::fmt::Display>(problems: &mut Vec<String>, defects: &[D], what: &
             defects.len()
         ));
     }
+}
+
+/// The faces a polygon complex can be built from: those that list no vertex twice and do
+/// not repeat the vertex set of an earlier face. Each kind set aside gets one problem line
+/// naming its first instance; returns the faces kept and how many were set aside.
+fn usable_faces(faces: &FaceList, problems: &mut Vec<String>) -> (FaceList, usize) {
+    let mut kept = FaceList::new();
+    let mut seen: HashMap<Vec<u32>, usize> = HashMap::new();
+    let (mut repeated_vertex, mut repeated_face) = (Vec::new(), Vec::new());
+    for (f, face) in faces.iter().enumerate() {
+        let mut key = face.to_vec();
+        key.sort_unstable();
+        if key.windows(2).any(|w| w[0] == w[1]) {
+            repeated_vertex.push(f);
+        } else if let Some(&first) = seen.get(&key) {
+            repeated_face.push((f, first));
+        } else {
+            seen.insert(key, f);
+            kept.push(face);
+        }
+    }
+    if let Some(&f) = repeated_vertex.first() {
+        problems.push(format!(
+            "{} faces list a vertex twice (first: face {f} {:?}); they are left out of this \
+             report; `stokes repair` drops them",
+            repeated_vertex.len(),
+            faces.face(f)
+        ));
+    }
+    if let Some(&(f, first)) = repeated_face.first() {
+        problems.push(format!(
+            "{} faces repeat an earlier face (first: face {f} repeats face {first}); they are \
+             left out of this report; `stokes repair` drops them",
+            repeated_face.len()
+        ));
+    }
+    (kept, repeated_vertex.len() + repeated_face.len())
 }
 
 /// The summary every complex gets from the trait alone.
@@ -91,7 +129,10 @@ fn mesh_report(mesh: &MeshData) -> crate::CliResult<serde_json::Map<String, Valu
         m.insert("kind".into(), json!("tetrahedral"));
         (m, defects.is_empty())
     } else {
-        let c = PolygonComplex::new(mesh.positions.len(), &mesh.faces)?;
+        // a raw scan may repeat faces or list a vertex twice in one: describe the rest and
+        // say what was set aside, instead of refusing the file
+        let (faces, set_aside) = usable_faces(&mesh.faces, &mut problems);
+        let c = PolygonComplex::new(mesh.positions.len(), &faces)?;
         let mut m = summary(&c);
         let kind = if mesh.faces.all_triangles() {
             "triangle surface"
@@ -110,7 +151,8 @@ fn mesh_report(mesh: &MeshData) -> crate::CliResult<serde_json::Map<String, Valu
                  same direction"
             ));
         }
-        let manifold = defects.is_empty();
+        m.insert("faces_set_aside".into(), json!(set_aside));
+        let manifold = defects.is_empty() && set_aside == 0;
         (m, manifold)
     };
     if !unref.is_empty() {
@@ -240,6 +282,7 @@ fn print_text(m: &serde_json::Map<String, Value>, indent: &str) {
         "boundary_loop_lengths",
         "boundary_facets",
         "unreferenced_vertices",
+        "faces_set_aside",
     ];
     for k in order {
         if let Some(v) = m.get(k) {

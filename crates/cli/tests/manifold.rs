@@ -185,3 +185,20 @@ fn a_bow_tie_is_not_a_manifold() {
         vec!["non-manifold vertex 0: its faces form 2 fans that meet only there"]
     );
 }
+
+#[test]
+fn repeated_and_degenerate_faces_are_described_not_refused() {
+    // a tetrahedron's surface with face 1 repeated (as face 4) and a face listing vertex 3
+    // twice: info reports the closed sphere of the four distinct faces and names what it set
+    // aside
+    let obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n\
+               f 1 3 2\nf 1 2 4\nf 2 3 4\nf 1 4 3\nf 1 2 4\nf 1 4 4\n";
+    let v = info_file("repeated.obj", "--mesh", obj.as_bytes());
+    assert_eq!(v["faces_set_aside"], 2, "{v}");
+    assert_eq!(v["euler_characteristic"], 2, "{v}");
+    assert_eq!(v["boundary_loops"], 0, "{v}");
+    assert_eq!(v["manifold"], false, "{v}");
+    let problems = v["problems"].to_string();
+    assert!(problems.contains("face 4 repeats face 1"), "{problems}");
+    assert!(problems.contains("face 5"), "{problems}");
+}
