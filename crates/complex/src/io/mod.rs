@@ -1,5 +1,5 @@
 //! Readers and writers for meshes (OBJ, PLY, OFF, MEDIT `.mesh`), sparse matrices (Matrix
-//! Market) and gray-level volumes (DGtal `.vol`).
+//! Market, PETSc binary) and gray-level volumes (DGtal `.vol`).
 //!
 //! **Conventions shared by every mesh format.**
 //!
@@ -24,6 +24,7 @@
 //! | [`off`] | OFF, COFF, NOFF, … | vertices, faces, colours | positions, faces, colours |
 //! | [`medit`] | MEDIT `.mesh` ascii | vertices, triangles, quads, tetrahedra, refs | the same |
 //! | [`mtx`] | Matrix Market coordinate | real, integer, pattern; general, symmetric, skew | real and integer |
+//! | [`petsc`] | PETSc binary (`MatView`/`MatLoad`) | real AIJ, 32-bit indices | the same |
 //! | [`vol`] | DGtal `.vol` | 8-bit volumes | 8-bit volumes |
 //!
 //! ```
@@ -50,6 +51,7 @@ pub mod medit;
 pub mod mtx;
 pub mod obj;
 pub mod off;
+pub mod petsc;
 pub mod ply;
 mod text;
 pub mod vol;
@@ -463,6 +465,53 @@ impl MeshFormat {
         }
     }
 
+    /// The format a mesh file's content announces, for input without a file name (a pipe):
+    /// after leading white space and `#` comment lines, a first word `ply` is PLY; one made of
+    /// the OFF header prefixes and `OFF` (`OFF`, `COFF`, `NOFF`, `CNOFF`, `STOFF`, `4OFF`,
+    /// `nOFF`, …, possibly with the counts glued on) is OFF; `MeshVersionFormatted` or
+    /// `Dimension` (in any case) is MEDIT; anything else is OBJ, the one format without a
+    /// header. The reader of the format chosen then checks the whole input (the PLY magic,
+    /// for one, must open the file).
+    pub fn sniff(bytes: &[u8]) -> Self {
+        let mut rest = bytes;
+        loop {
+            let start = rest
+                .iter()
+                .position(|b| !b.is_ascii_whitespace())
+                .unwrap_or(rest.len());
+            rest = &rest[start..];
+            if rest.first() == Some(&b'#') {
+                let end = rest
+                    .iter()
+                    .position(|&b| b == b'\n')
+                    .map_or(rest.len(), |i| i + 1);
+                rest = &rest[end..];
+            } else {
+                break;
+            }
+        }
+        let end = rest
+            .iter()
+            .position(|b| b.is_ascii_whitespace())
+            .unwrap_or(rest.len());
+        let word = &rest[..end];
+        let off = word
+            .windows(3)
+            .position(|w| w == b"OFF")
+            .is_some_and(|at| word[..at].iter().all(|b| b"STCN4n".contains(b)));
+        if word == b"ply" {
+            MeshFormat::Ply
+        } else if off {
+            MeshFormat::Off
+        } else if word.eq_ignore_ascii_case(b"MeshVersionFormatted")
+            || word.eq_ignore_ascii_case(b"Dimension")
+        {
+            MeshFormat::Medit
+        } else {
+            MeshFormat::Obj
+        }
+    }
+
     /// Parses `bytes` in this format.
     ///
     /// # Errors
@@ -785,6 +834,41 @@ mod tests {
     use super::testutil::*;
     use super::*;
     use crate::{Adjacency, BinaryVolume, CellComplex, CubicalComplex, DigitalSurface};
+
+    #[test]
+    fn sniffing_names_the_format_of_every_writer() {
+        let m = sample();
+        for f in [
+            MeshFormat::Obj,
+            MeshFormat::Ply,
+            MeshFormat::Off,
+            MeshFormat::Medit,
+        ] {
+            let mut bytes = Vec::new();
+            f.write(&mut bytes, &m).unwrap();
+            assert_eq!(MeshFormat::sniff(&bytes), f, "{f:?}");
+        }
+        let mut ascii = Vec::new();
+        ply::write(&mut ascii, &m, PlyFormat::Ascii).unwrap();
+        assert_eq!(MeshFormat::sniff(&ascii), MeshFormat::Ply);
+        let cases: [(&str, MeshFormat); 12] = [
+            ("ply\r\nformat ascii 1.0\n", MeshFormat::Ply),
+            ("OFF\n3 1 0\n", MeshFormat::Off),
+            ("  # a comment\n\nCOFF 3 1 0", MeshFormat::Off),
+            ("NOFF\n", MeshFormat::Off),
+            ("STCNOFF\n", MeshFormat::Off),
+            ("OFF3 1 0\n", MeshFormat::Off),
+            ("meshversionformatted 2\n", MeshFormat::Medit),
+            ("# gmsh\n Dimension\n 3\n", MeshFormat::Medit),
+            ("v 0 0 0\nf 1 2 3\n", MeshFormat::Obj),
+            ("# ply\nv 0 0 0\n", MeshFormat::Obj),
+            ("XOFF\n", MeshFormat::Obj),
+            ("", MeshFormat::Obj),
+        ];
+        for (text, f) in cases {
+            assert_eq!(MeshFormat::sniff(text.as_bytes()), f, "{text:?}");
+        }
+    }
 
     #[test]
     fn validate_reports_each_problem() {
