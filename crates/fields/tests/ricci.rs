@@ -531,6 +531,19 @@ fn layout_writes_an_obj_with_texture_coordinates() {
     }
     assert_eq!(nf, t.num_cells(2));
     assert!(text.lines().any(|l| l.starts_with("f ") && l.contains('/')));
+    // the same bytes through a bare writer; a wrong position count is refused before writing
+    let mut bytes = Vec::new();
+    layout
+        .write_obj_to(&mut bytes, Some(t.positions()))
+        .unwrap();
+    assert_eq!(bytes, text.as_bytes());
+    let mut none = Vec::new();
+    assert!(
+        layout
+            .write_obj_to(&mut none, Some(&t.positions()[1..]))
+            .is_err()
+    );
+    assert!(none.is_empty());
     // the mesh reads back with the same faces
     let back = stokes_complex::io::read_mesh(&path).unwrap();
     assert_eq!(back.faces.len(), t.num_cells(2));

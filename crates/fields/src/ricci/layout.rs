@@ -70,10 +70,8 @@ impl Layout {
         (x1 * y2 - y1 * x2).abs().atan2(x1 * x2 + y1 * y2)
     }
 
-    /// Writes the layout as a Wavefront OBJ file, atomically: one `v` line per vertex
-    /// (`positions`, or the first layout position of the vertex with z = 0 when `None`), one
-    /// `vt` line per vertex of the cut-open surface ([`uv_vertices`](Self::uv_vertices)), and
-    /// faces `f v/vt v/vt v/vt`.
+    /// Writes the layout as a Wavefront OBJ file, atomically ([`write_atomic`]), as
+    /// [`write_obj_to`](Self::write_obj_to).
     ///
     /// # Errors
     /// [`FieldsError::FieldLengthMismatch`] if `positions` is not one per vertex;
@@ -83,6 +81,31 @@ impl Layout {
         path: &Path,
         positions: Option<&[[f64; 3]]>,
     ) -> Result<(), FieldsError> {
+        let pos = self.obj_positions(positions)?;
+        write_atomic(path, |w| self.write_obj_lines(w, &pos))?;
+        Ok(())
+    }
+
+    /// Writes the layout as Wavefront OBJ to `w`: one `v` line per vertex (`positions`, or the
+    /// first layout position of the vertex with z = 0 when `None`), one `vt` line per vertex
+    /// of the cut-open surface ([`uv_vertices`](Self::uv_vertices)), and faces
+    /// `f v/vt v/vt v/vt`.
+    ///
+    /// # Errors
+    /// [`FieldsError::FieldLengthMismatch`] if `positions` is not one per vertex;
+    /// [`FieldsError::RicciIo`] (an [`IoError::Io`] with an empty path) if writing fails.
+    pub fn write_obj_to(
+        &self,
+        w: &mut dyn Write,
+        positions: Option<&[[f64; 3]]>,
+    ) -> Result<(), FieldsError> {
+        let pos = self.obj_positions(positions)?;
+        self.write_obj_lines(w, &pos)?;
+        Ok(())
+    }
+
+    /// The `v` lines of the OBJ file: `positions`, or the layout with z = 0.
+    fn obj_positions(&self, positions: Option<&[[f64; 3]]>) -> Result<Vec<[f64; 3]>, FieldsError> {
         let n = self
             .faces
             .iter()
@@ -112,34 +135,35 @@ impl Layout {
                 }
             }
         }
-        let io = |e: std::io::Error| IoError::Io {
-            path: path.to_path_buf(),
-            source: e,
+        Ok(pos)
+    }
+
+    fn write_obj_lines(&self, w: &mut dyn Write, pos: &[[f64; 3]]) -> Result<(), IoError> {
+        let io = |source: std::io::Error| IoError::Io {
+            path: std::path::PathBuf::new(),
+            source,
         };
-        write_atomic(path, |w: &mut dyn Write| {
-            writeln!(w, "# stokes ricci: flat layout, one vt per corner").map_err(io)?;
-            for p in &pos {
-                writeln!(w, "v {} {} {}", p[0], p[1], p[2]).map_err(io)?;
-            }
-            for q in &self.uv_vertices {
-                writeln!(w, "vt {} {}", q[0], q[1]).map_err(io)?;
-            }
-            for (f, face) in self.faces.iter().enumerate() {
-                let t = [0, 1, 2].map(|c| self.uv_index[3 * f + c] + 1);
-                writeln!(
-                    w,
-                    "f {}/{} {}/{} {}/{}",
-                    face[0] + 1,
-                    t[0],
-                    face[1] + 1,
-                    t[1],
-                    face[2] + 1,
-                    t[2]
-                )
-                .map_err(io)?;
-            }
-            Ok(())
-        })?;
+        writeln!(w, "# stokes ricci: flat layout, one vt per corner").map_err(io)?;
+        for p in pos {
+            writeln!(w, "v {} {} {}", p[0], p[1], p[2]).map_err(io)?;
+        }
+        for q in &self.uv_vertices {
+            writeln!(w, "vt {} {}", q[0], q[1]).map_err(io)?;
+        }
+        for (f, face) in self.faces.iter().enumerate() {
+            let t = [0, 1, 2].map(|c| self.uv_index[3 * f + c] + 1);
+            writeln!(
+                w,
+                "f {}/{} {}/{} {}/{}",
+                face[0] + 1,
+                t[0],
+                face[1] + 1,
+                t[1],
+                face[2] + 1,
+                t[2]
+            )
+            .map_err(io)?;
+        }
         Ok(())
     }
 }
