@@ -1,18 +1,26 @@
 //! `stokes convert`: mesh format conversion.
 
+use crate::stdio::{MeshFormatArg, MeshOut};
 use clap::Args;
 use std::path::PathBuf;
-use stokes_complex::io;
+use stokes_complex::io::MeshFormat;
 
 /// Arguments of `stokes convert`.
 #[derive(Args, Debug)]
 pub struct ConvertArgs {
-    /// The input mesh (.obj, .ply, .off, .mesh).
+    /// The input mesh (.obj, .ply, .off, .mesh); `-` reads standard input.
     #[arg(long, value_name = "FILE")]
     mesh: PathBuf,
-    /// The output mesh; the format follows the extension (.ply is written binary).
+    /// The format of --mesh; without it, the extension, or for `-` the content.
+    #[arg(long, value_enum, value_name = "FORMAT")]
+    format: Option<MeshFormatArg>,
+    /// The output mesh; the format follows the extension (.ply is written binary); `-`
+    /// writes standard output, in --out-format.
     #[arg(long, value_name = "FILE")]
     out: PathBuf,
+    /// The format of --out, whatever its name (needed with `--out -`).
+    #[arg(long, value_enum, value_name = "FORMAT")]
+    out_format: Option<MeshFormatArg>,
     /// Write PLY as ASCII instead of binary little-endian.
     #[arg(long)]
     ascii: bool,
@@ -23,7 +31,8 @@ pub struct ConvertArgs {
 
 /// Runs the command.
 pub fn run(a: &ConvertArgs) -> crate::CliResult<()> {
-    let mut m = io::read_mesh(&a.mesh)?;
+    let out = MeshOut::new("--out", &a.out, a.out_format, false)?;
+    let (mut m, name) = crate::stdio::read_mesh(&a.mesh, a.format)?;
     let unref = m.unreferenced_vertices();
     if a.drop_unreferenced && !unref.is_empty() {
         m.drop_unreferenced_vertices();
@@ -35,28 +44,21 @@ pub fn run(a: &ConvertArgs) -> crate::CliResult<()> {
             unref[0]
         );
     }
-    let ext = a
-        .out
-        .extension()
-        .and_then(|e| e.to_str())
-        .unwrap_or_default()
-        .to_ascii_lowercase();
-    if !m.tets.is_empty() && ext != "mesh" {
+    if !m.tets.is_empty() && out.format() != MeshFormat::Medit {
         return Err(format!(
-            "{} has {} tetrahedra; only MEDIT .mesh can hold them",
-            a.mesh.display(),
+            "{name} has {} tetrahedra; only MEDIT .mesh can hold them",
             m.tets.len()
         )
         .into());
     }
-    if ext == "ply" && a.ascii {
-        io::write_atomic(&a.out, |w| io::ply::write(w, &m, io::ply::PlyFormat::Ascii))?;
+    if a.ascii {
+        out.write_ascii(&m)?;
     } else {
-        io::write_mesh(&a.out, &m)?;
+        out.write(&m)?;
     }
     crate::note!(
         "wrote {} ({} vertices, {} faces, {} tetrahedra)",
-        a.out.display(),
+        out.name(),
         m.positions.len(),
         m.faces.len(),
         m.tets.len()

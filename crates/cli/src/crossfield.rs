@@ -2,11 +2,12 @@
 //! (singularities placed automatically) or prescribed singularities by the flat-metric method
 //! (seed 000) or a trivial connection — with PLY, OBJ-line and PNG output.
 
+use crate::stdio::{MeshFormatArg, MeshOut};
 use clap::{Args, ValueEnum};
 use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
-use stokes_complex::io::{Attribute, IoError, MeshData, read_mesh, write_atomic, write_mesh};
+use stokes_complex::io::{Attribute, IoError, MeshData};
 use stokes_complex::{CellComplex, Embedded, FaceList, SurfaceMesh};
 use stokes_fields::connection::Connection;
 use stokes_fields::crossfield::{flat_metric_cross_field, trivial_connection_any_genus};
@@ -41,9 +42,12 @@ pub enum OnArg {
 pub struct CrossfieldArgs {
     /// A closed orientable triangle mesh (.obj, .ply, .off, .mesh). Without it: the built-in
     /// cube sphere of `stokes ricci` (a cube with 12 × 12 squares per side projected to the
-    /// unit sphere).
+    /// unit sphere). `-` reads standard input.
     #[arg(long, value_name = "FILE")]
     mesh: Option<PathBuf>,
+    /// The format of --mesh; without it, the extension, or for `-` the content.
+    #[arg(long, value_enum, value_name = "FORMAT", requires = "mesh")]
+    format: Option<MeshFormatArg>,
     /// Prescribed singularities as VERTEX:k pairs, k the index in 1/n turns (quarter turns
     /// for a cross field), summing to n·χ, e.g. "0:1,17:-1".
     #[arg(long, alias = "cones", value_name = "VERTEX:k,...")]
@@ -71,10 +75,15 @@ pub struct CrossfieldArgs {
     /// (the unit vector of the first of the n directions, in the face's plane) and
     /// `field_angle` (its angle in radians from the face's first edge, counter-clockwise about
     /// the face normal), and the per-vertex property `singularity_index` (in 1/n turns).
-    /// Without --out and --png: crossfield.ply.
+    /// Without --out and --png: crossfield.ply. `-` writes standard output, in --out-format
+    /// (ply keeps the properties).
     #[arg(long, value_name = "FILE.ply")]
     out: Option<PathBuf>,
-    /// Short line segments, one OBJ `l` per direction arm from each face's centroid.
+    /// The format of --out, whatever its name (needed with `--out -`).
+    #[arg(long, value_enum, value_name = "FORMAT")]
+    out_format: Option<MeshFormatArg>,
+    /// Short line segments, one OBJ `l` per direction arm from each face's centroid; `-`
+    /// writes them to standard output.
     #[arg(long, value_name = "FILE.obj")]
     lines: Option<PathBuf>,
     /// A picture: the arms of the field as dark strokes, the faces around each singular
@@ -141,7 +150,7 @@ fn write_lines(
     let arms: Vec<Vec<[f64; 3]>> = (0..field.n)
         .map(|j| field.vectors(conn, m.positions(), j))
         .collect::<Result<_, _>>()?;
-    write_atomic(path, |w| {
+    crate::stdio::write_to(path, |w| {
         writeln!(
             w,
             "# stokes crossfield: {}-direction field, one segment per arm from each face centroid",
@@ -303,8 +312,24 @@ pub fn run(a: &CrossfieldArgs) -> crate::CliResult<()> {
         )
         .into());
     }
+    let out = match (&a.out, &a.png) {
+        (Some(o), _) => Some(o.clone()),
+        (None, Some(_)) => None,
+        (None, None) => Some(PathBuf::from("crossfield.ply")),
+    };
+    let out = out
+        .map(|o| MeshOut::new("--out", &o, a.out_format, a.json))
+        .transpose()?;
+    if let Some(l) = &a.lines {
+        if crate::stdio::is_dash(l) {
+            crate::stdio::claim("--lines", a.json)?;
+        }
+    }
     let (surface, name) = match &a.mesh {
-        Some(p) => (read_mesh(p)?.to_surface()?, p.display().to_string()),
+        Some(p) => {
+            let (m, name) = crate::stdio::read_mesh(p, a.format)?;
+            (m.to_surface()?, name)
+        }
         None => (
             stokes_complex::generators::cube_sphere(12)?.0,
             "built-in cube sphere".to_string(),
@@ -315,7 +340,7 @@ pub fn run(a: &CrossfieldArgs) -> crate::CliResult<()> {
     let chi = mesh.euler_characteristic();
     let start = Instant::now();
     if a.on == OnArg::Vertices {
-        return run_vertices(a, &surface, &conn, &name, start);
+        return run_vertices(a, out.as_ref(), &surface, &conn, &name, start);
     }
     let (field, method, extra) = match &prescribed {
         None if a.aligned => {
@@ -371,11 +396,6 @@ pub fn run(a: &CrossfieldArgs) -> crate::CliResult<()> {
     let seconds = start.elapsed().as_secs_f64();
     let indices = field.indices(&conn)?;
     let singular: Vec<Singularity> = field.singularities(&conn)?;
-    let out = match (&a.out, &a.png) {
-        (Some(o), _) => Some(o.clone()),
-        (None, Some(_)) => None,
-        (None, None) => Some(PathBuf::from("crossfield.ply")),
-    };
     let mut wrote = Vec::new();
     if let Some(o) = &out {
         let mut data = MeshData::from_surface(&surface);
@@ -390,12 +410,16 @@ pub fn run(a: &CrossfieldArgs) -> crate::CliResult<()> {
             "singularity_index",
             indices.iter().map(|&k| k as f64).collect(),
         )];
-        write_mesh(o, &data)?;
-        wrote.push(o.display().to_string());
+        o.write(&data)?;
+        wrote.push(o.name());
     }
     if let Some(l) = &a.lines {
         write_lines(l, &surface, &conn, &field)?;
-        wrote.push(l.display().to_string());
+        wrote.push(if crate::stdio::is_dash(l) {
+            crate::stdio::STDOUT_NAME.to_string()
+        } else {
+            l.display().to_string()
+        });
     }
     if let Some(p) = &a.png {
         write_png(p, &surface, &conn, &field, &indices)?;
@@ -423,7 +447,7 @@ pub fn run(a: &CrossfieldArgs) -> crate::CliResult<()> {
             })
         );
     } else {
-        println!(
+        crate::say!(
             "{name}: {} vertices, {} faces, χ = {chi}; {method} {}-direction field in {:.3} s",
             mesh.num_vertices(),
             mesh.num_faces(),
@@ -434,7 +458,7 @@ pub fn run(a: &CrossfieldArgs) -> crate::CliResult<()> {
             .iter()
             .map(|s| format!("{}:{}", s.vertex, s.index))
             .collect();
-        println!(
+        crate::say!(
             "singularities (vertex:index in 1/{} turns, sum {} = nχ): {}",
             a.n,
             singular.iter().map(|s| s.index as i64).sum::<i64>(),
@@ -455,6 +479,7 @@ fn prescribed_or_aligned_on_vertices(a: &CrossfieldArgs) -> bool {
 /// `--on vertices`: the smoothest vertex field, its face singularities, and a PLY.
 fn run_vertices(
     a: &CrossfieldArgs,
+    out: Option<&MeshOut>,
     surface: &Embedded<SurfaceMesh>,
     conn: &Connection<'_>,
     name: &str,
@@ -472,17 +497,15 @@ fn run_vertices(
     let seconds = start.elapsed().as_secs_f64();
     let indices = s.field.indices(conn)?;
     let singular = s.field.singularities(conn)?;
-    let out = a
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from("crossfield.ply"));
+    // --on vertices refuses --png, so out is always given (or crossfield.ply)
+    let out = out.ok_or("--on vertices writes a PLY: give --out")?;
     let mut data = MeshData::from_surface(surface);
     data.vertex_attributes = vec![Attribute::new("field_angle", s.field.angles.clone())];
     data.face_attributes = vec![Attribute::new(
         "singularity_index",
         indices.iter().map(|&k| k as f64).collect(),
     )];
-    write_mesh(&out, &data)?;
+    out.write(&data)?;
     let sum: i64 = singular.iter().map(|s| s.index as i64).sum();
     if a.json {
         let list: Vec<_> = singular
@@ -503,11 +526,11 @@ fn run_vertices(
                 "index_sum": sum,
                 "details": {"eigenvalue": s.eigenvalue, "iterations": s.iterations},
                 "seconds": seconds,
-                "wrote": [out.display().to_string()],
+                "wrote": [out.name()],
             })
         );
     } else {
-        println!(
+        crate::say!(
             "{name}: {} vertices, {} faces, χ = {chi}; smoothest {}-direction vertex field in {:.3} s",
             mesh.num_vertices(),
             mesh.num_faces(),
@@ -518,12 +541,12 @@ fn run_vertices(
             .iter()
             .map(|s| format!("{}:{}", s.face, s.index))
             .collect();
-        println!(
+        crate::say!(
             "singular faces (face:index in 1/{} turns, sum {sum} = nχ): {}",
             a.n,
             shown.join(",")
         );
-        crate::note!("wrote {}", out.display());
+        crate::note!("wrote {}", out.name());
     }
     Ok(())
 }

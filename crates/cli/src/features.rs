@@ -65,6 +65,7 @@ pub struct FeaturesArgs {
     pub eps: Vec<f64>,
     /// Where to write the surface as PLY: faces (surfels) coloured by v (viridis, dark on
     /// features), face properties nx, ny, nz (regularised normal) and v, vertex property v.
+    /// `-` writes it to standard output.
     #[arg(long, value_name = "FILE", default_value = "features.ply")]
     pub out: PathBuf,
     /// Also write the surface coloured by the regularised normals ((n + 1)/2 as RGB).
@@ -80,7 +81,7 @@ pub struct FeaturesArgs {
 
 /// Runs the command.
 pub fn run(a: &FeaturesArgs) -> crate::CliResult<()> {
-    check_ext(&a.out, "ply")?;
+    let mesh_out = crate::stdio::MeshOut::ply("--out", &a.out, a.json)?;
     if let Some(p) = &a.normals {
         check_ext(p, "ply")?;
     }
@@ -156,8 +157,8 @@ pub fn run(a: &FeaturesArgs) -> crate::CliResult<()> {
     ];
     m.vertex_attributes = vec![Attribute::new("v", f.v.clone())];
     let mut written = Vec::new();
-    io::write_mesh(&a.out, &m)?;
-    written.push(a.out.display().to_string());
+    mesh_out.write(&m)?;
+    written.push(mesh_out.name());
     if let Some(p) = &a.normals {
         let mut n = base.clone();
         n.face_colors = Some(
@@ -189,22 +190,25 @@ pub fn run(a: &FeaturesArgs) -> crate::CliResult<()> {
                 "iterations": f.iterations,
                 "feature_surfels": low,
                 "seconds": seconds,
-                "out": a.out.display().to_string(),
+                "out": mesh_out.name(),
                 "written": written,
             })
         );
         return Ok(());
     }
-    println!(
+    crate::say!(
         "input: {name} ({} voxels, {} surfels)",
         vol.count(),
         f.surfel_v.len()
     );
-    println!(
+    crate::say!(
         "normals: integral invariants, r = {} voxels; AT u2v0: alpha {}, lambda {}, eps {:?}",
-        a.radius, a.alpha, a.lambda, a.eps
+        a.radius,
+        a.alpha,
+        a.lambda,
+        a.eps
     );
-    println!(
+    crate::say!(
         "alternations: {} in {seconds:.2} s; {low} surfels on features (v < 0.5)",
         f.iterations
     );

@@ -24,9 +24,14 @@ pub struct HarmonicArgs {
     input: InputArgs,
     /// Write the basis as a PLY mesh with per-face vectors h0_x h0_y h0_z h1_x … (the Whitney
     /// sharp of each form at the face barycentre), and the per-edge values in FILE.edges.txt
-    /// (one line per edge: edge id, its two vertex ids, the value of every form).
+    /// (one line per edge: edge id, its two vertex ids, the value of every form). `-` writes
+    /// the mesh to standard output, in --out-format (ply keeps the vectors), without the
+    /// per-edge file.
     #[arg(long, value_name = "FILE.ply")]
     out: Option<PathBuf>,
+    /// The format of --out, whatever its name (needed with `--out -`).
+    #[arg(long, value_enum, value_name = "FORMAT")]
+    out_format: Option<crate::stdio::MeshFormatArg>,
     /// Hodge-decompose this 1-form (a text file with one value per edge, in edge order,
     /// separated by white space; `#` starts a comment) and report the norms of its parts.
     #[arg(long, value_name = "FORM_FILE")]
@@ -105,7 +110,7 @@ fn compute<'a>(
 
 /// Reads a 1-form: `n` numbers separated by white space, `#` comments.
 fn read_form(path: &Path, n: usize) -> crate::CliResult<Vec<f64>> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let text = crate::stdio::read_text(path)?;
     let mut v = Vec::with_capacity(n);
     for (line_no, line) in text.lines().enumerate() {
         let line = line.split('#').next().unwrap_or("");
@@ -275,7 +280,7 @@ where
     if a.json {
         println!("{report}");
     } else {
-        println!(
+        crate::say!(
             "{name} ({kind}): {} harmonic 1-forms (b₁ = {b1}), closed residual {:.1e}, co-closed residual {:.1e}",
             basis.forms.len(),
             basis.closed_residual,
@@ -287,6 +292,11 @@ where
 
 /// Runs the command.
 pub fn run(a: &HarmonicArgs) -> crate::CliResult<()> {
+    let mesh_out = a
+        .out
+        .as_ref()
+        .map(|o| crate::stdio::MeshOut::new("--out", o, a.out_format, a.json))
+        .transpose()?;
     let mut input = a.input.clone();
     if input.mesh.is_none()
         && input.image.is_none()
@@ -371,7 +381,7 @@ pub fn run(a: &HarmonicArgs) -> crate::CliResult<()> {
     } else {
         Vec::new()
     };
-    if let Some(out) = &a.out {
+    if let Some(out) = &mesh_out {
         let mut m = MeshData::new(mesh.positions.clone(), mesh.faces.clone());
         for (i, s) in sharps.iter().enumerate() {
             for (k, axis) in ["x", "y", "z"].iter().enumerate() {
@@ -381,10 +391,17 @@ pub fn run(a: &HarmonicArgs) -> crate::CliResult<()> {
                 ));
             }
         }
-        stokes_complex::io::write_mesh(out, &m)?;
-        let ep = edges_path(out);
-        stokes_complex::io::write_atomic(&ep, |w| write_edges(w, surface.complex(), forms))?;
-        crate::note!("wrote {} and {}", out.display(), ep.display());
+        out.write(&m)?;
+        match &a.out {
+            Some(path) if !out.is_stdout() => {
+                let ep = edges_path(path);
+                stokes_complex::io::write_atomic(&ep, |w| {
+                    write_edges(w, surface.complex(), forms)
+                })?;
+                crate::note!("wrote {} and {}", out.name(), ep.display());
+            }
+            _ => crate::note!("wrote the mesh to {} (no per-edge file)", out.name()),
+        }
     }
     if let Some(png) = &a.png {
         let mags: Vec<f64> = match sharps.first() {
@@ -413,19 +430,20 @@ pub fn run(a: &HarmonicArgs) -> crate::CliResult<()> {
         println!("{}", Value::Object(report));
         return Ok(());
     }
-    println!("input: {name}");
-    println!(
+    crate::say!("input: {name}");
+    crate::say!(
         "harmonic 1-forms: {} (b1 = {b1}), by {}, {} dual",
         forms.len(),
         computed.method,
         computed.star
     );
-    println!(
+    crate::say!(
         "residuals: closed {:.2e}, coclosed {:.2e}",
-        computed.basis.closed_residual, computed.basis.coclosed_residual
+        computed.basis.closed_residual,
+        computed.basis.coclosed_residual
     );
     if let Some(Value::Object(t)) = report.get("period_matrix") {
-        println!("period matrix tau = A^-1 B:");
+        crate::say!("period matrix tau = A^-1 B:");
         if let (Some(Value::Array(re)), Some(Value::Array(im))) = (t.get("re"), t.get("im")) {
             for (r, i) in re.iter().zip(im) {
                 let (Value::Array(r), Value::Array(i)) = (r, i) else {
@@ -442,12 +460,12 @@ pub fn run(a: &HarmonicArgs) -> crate::CliResult<()> {
                         )
                     })
                     .collect();
-                println!("  {}", row.join("   "));
+                crate::say!("  {}", row.join("   "));
             }
         }
     }
     if let Some(h) = report.get("hodge") {
-        println!(
+        crate::say!(
             "hodge: |w| {:.6e}; parts |exact| {:.6e}, |coexact| {:.6e}, |harmonic| {:.6e} ({} dual)",
             h["norm"].as_f64().unwrap_or(f64::NAN),
             h["exact_norm"].as_f64().unwrap_or(f64::NAN),
@@ -456,6 +474,6 @@ pub fn run(a: &HarmonicArgs) -> crate::CliResult<()> {
             h["star"].as_str().unwrap_or("?")
         );
     }
-    println!("seconds: {seconds:.3}");
+    crate::say!("seconds: {seconds:.3}");
     Ok(())
 }

@@ -8,9 +8,13 @@ use stokes_complex::io::{self, MeshData, vol::GrayVolume};
 /// The input options shared by the commands that take a complex.
 #[derive(Args, Debug, Clone)]
 pub struct InputArgs {
-    /// A mesh file: .obj, .ply, .off or MEDIT .mesh.
+    /// A mesh file: .obj, .ply, .off or MEDIT .mesh; `-` reads standard input.
     #[arg(long, value_name = "FILE", group = "input")]
     pub mesh: Option<PathBuf>,
+    /// The format of --mesh, whatever its name; without it, the extension, or for `-` the
+    /// content (`ply`, an OFF header, `MeshVersionFormatted`, else OBJ).
+    #[arg(long = "format", value_enum, value_name = "FORMAT", requires = "mesh")]
+    pub mesh_format: Option<crate::stdio::MeshFormatArg>,
     /// An image file (.png, .pgm, .ppm): its pixel grid.
     #[arg(long, value_name = "FILE", group = "input")]
     pub image: Option<PathBuf>,
@@ -42,7 +46,8 @@ impl InputArgs {
     /// Loads whatever was asked for.
     pub fn load(&self) -> crate::CliResult<Input> {
         if let Some(p) = &self.mesh {
-            return Ok(Input::Mesh(io::read_mesh(p)?, p.display().to_string()));
+            let (mesh, name) = crate::stdio::read_mesh(p, self.mesh_format)?;
+            return Ok(Input::Mesh(mesh, name));
         }
         if let Some(p) = &self.image {
             return Ok(Input::Image(

@@ -1,9 +1,11 @@
 //! The `stokes` command-line tool: one subcommand per capability of the workspace.
 //!
 //! Conventions shared by every subcommand: vertex, edge and face ids are 0-based in file
-//! order; file formats are chosen by extension; with `--json` stdout holds exactly one JSON
-//! object (messages and progress go to stderr; `--quiet` silences them); files are written
-//! whole or not at all; an error prints one line on stderr and sets the exit status:
+//! order; file formats are chosen by extension; `-` as `--mesh` reads standard input and as
+//! `--out` writes standard output (see the `stdio` module); with `--json` stdout holds exactly
+//! one JSON object, on failure `{"error": {"kind", "message"}}` (messages and progress go to
+//! stderr; `--quiet` silences them); files are written whole or not at all; an error prints
+//! one line on stderr and sets the exit status:
 //!
 //! | status | meaning |
 //! |---|---|
@@ -35,6 +37,7 @@ mod render;
 mod ricci;
 mod segment;
 mod spectrum;
+mod stdio;
 
 /// Discrete exterior calculus on cell complexes.
 #[derive(Parser)]
@@ -55,16 +58,21 @@ enum Command {
         Example: stokes info              (the built-in torus)\n\
         Example: stokes info --builtin klein-bottle --png klein.png")]
     Info(info::InfoArgs),
-    /// Convert a mesh between OBJ, PLY, OFF and MEDIT .mesh (by extension).
-    #[command(after_help = "Example: stokes convert --mesh bunny.obj --out bunny.ply")]
+    /// Convert a mesh between OBJ, PLY, OFF and MEDIT .mesh (by extension, or --format and
+    /// --out-format); `-` reads standard input or writes standard output.
+    #[command(
+        after_help = "Example: stokes convert --mesh bunny.obj --out bunny.ply\n\
+        Example: cat m.obj | stokes convert --mesh - --out - --out-format ply | stokes info --mesh - --json"
+    )]
     Convert(convert::ConvertArgs),
     /// Write a DEC operator (d, Hodge stars, codifferentials, Laplacians, mass, ...) as a
-    /// Matrix Market file; rows and columns are indexed by cells in file order.
+    /// Matrix Market or PETSc binary file; rows and columns are indexed by cells in file order.
     #[command(
         after_help = "Example: stokes operator --mesh bunny.obj --op laplacian --out L.mtx --cells L.cells\n\
         Example: stokes operator --builtin sphere --op mass --dual mixed --out M.mtx\n\
         Example: stokes operator --mesh bad.obj --op laplacian --dual intrinsic-delaunay --mollify 1e-5 --out L.mtx\n\
         Example: stokes operator --mesh m.obj --op star1 --dual weighted --weights w.txt --out S.mtx\n\
+        Example: stokes operator --builtin sphere --op laplacian --format petsc --out L.petsc\n\
         Example: stokes operator --list"
     )]
     Operator(operator::OperatorArgs),
@@ -176,7 +184,10 @@ enum Command {
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let (cli, json) = match exit::parse::<Cli>() {
+        Ok(parsed) => parsed,
+        Err(code) => return code,
+    };
     progress::set_quiet(cli.quiet);
     let result = match cli.command {
         Command::Info(a) => info::run(&a),
@@ -194,15 +205,7 @@ fn main() -> ExitCode {
         Command::MeshInpaint(a) => mesh_inpaint::run(&a),
         Command::Gallery(a) => gallery::run(&a),
     };
-    match result {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            // one line, whatever the message holds
-            let line = e.to_string().replace('\n', " ");
-            eprintln!("stokes: error: {line}");
-            ExitCode::from(exit::code(&*e))
-        }
-    }
+    exit::finish(result, json)
 }
 
 /// The error type of the commands: a message for the one-line report.

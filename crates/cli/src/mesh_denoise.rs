@@ -2,6 +2,7 @@
 //! normals → AT → positions), and the mesh helpers shared with `mesh-inpaint` and
 //! `segment --mesh`.
 
+use crate::stdio::{MeshFormatArg, MeshOut};
 use clap::{Args, ValueEnum};
 use indicatif::ProgressBar;
 use serde_json::{Value, json};
@@ -96,15 +97,22 @@ impl MeshAtArgs {
 /// Arguments of `stokes mesh-denoise`.
 #[derive(Args, Debug)]
 pub struct MeshDenoiseArgs {
-    /// The noisy triangle mesh (.obj, .ply, .off, .mesh). Without it, the built-in
-    /// `noisy-cube`.
+    /// The noisy triangle mesh (.obj, .ply, .off, .mesh; `-` reads standard input). Without
+    /// it, the built-in `noisy-cube`.
     #[arg(long, value_name = "FILE")]
     pub mesh: Option<PathBuf>,
+    /// The format of --mesh; without it, the extension, or for `-` the content.
+    #[arg(long, value_enum, value_name = "FORMAT", requires = "mesh")]
+    pub format: Option<MeshFormatArg>,
     #[command(flatten)]
     pub at: MeshAtArgs,
-    /// Where to write the denoised mesh (same vertices in the same order, same faces).
+    /// Where to write the denoised mesh (same vertices in the same order, same faces); `-`
+    /// writes standard output, in --out-format.
     #[arg(long, value_name = "FILE", default_value = "denoised.obj")]
     pub out: PathBuf,
+    /// The format of --out, whatever its name (needed with `--out -`).
+    #[arg(long, value_enum, value_name = "FORMAT")]
+    pub out_format: Option<MeshFormatArg>,
     /// Also write a PLY with v per vertex and per face (colours: viridis, dark on sharp
     /// edges; properties `v`).
     #[arg(long, value_name = "FILE")]
@@ -124,10 +132,14 @@ pub(crate) struct LoadedMesh {
     pub name: String,
 }
 
-/// Reads `path` or builds the built-in `builtin`.
-pub(crate) fn load_mesh(path: Option<&Path>, builtin: &str) -> crate::CliResult<LoadedMesh> {
+/// Reads `path` (`-`: standard input) in `format` or builds the built-in `builtin`.
+pub(crate) fn load_mesh(
+    path: Option<&Path>,
+    format: Option<MeshFormatArg>,
+    builtin: &str,
+) -> crate::CliResult<LoadedMesh> {
     let (data, name) = match path {
-        Some(p) => (io::read_mesh(p)?, p.display().to_string()),
+        Some(p) => crate::stdio::read_mesh(p, format)?,
         None => (
             crate::builtin::mesh(builtin)?,
             format!("built-in {builtin}"),
@@ -306,9 +318,9 @@ pub(crate) fn print_with_at(mut o: Value, at: &MeshAtArgs) {
 
 /// Runs the command.
 pub fn run(a: &MeshDenoiseArgs) -> crate::CliResult<()> {
-    check_mesh_output(&a.out)?;
+    let mesh_out = MeshOut::new("--out", &a.out, a.out_format, a.json)?;
     check_v_outputs(a.edges.as_deref(), a.png.as_deref())?;
-    let input = load_mesh(a.mesh.as_deref(), "noisy-cube")?;
+    let input = load_mesh(a.mesh.as_deref(), a.format, "noisy-cube")?;
     let options = a.at.options();
     let pb = progress(options.outer_iterations, a.json);
     let t = std::time::Instant::now();
@@ -318,8 +330,8 @@ pub fn run(a: &MeshDenoiseArgs) -> crate::CliResult<()> {
     let seconds = t.elapsed().as_secs_f64();
     let out = with_positions(&input.data, &r.positions);
     let mut written = Vec::new();
-    io::write_mesh(&a.out, &out)?;
-    written.push(a.out.display().to_string());
+    mesh_out.write(&out)?;
+    written.push(mesh_out.name());
     write_v_outputs(
         a.edges.as_deref(),
         a.png.as_deref(),
@@ -341,24 +353,26 @@ pub fn run(a: &MeshDenoiseArgs) -> crate::CliResult<()> {
             "mean_normal_change_deg": (change * 1e4).round() / 1e4,
             "faces_on_sharp_edges": sharp,
             "seconds": seconds,
-            "out": a.out.display().to_string(),
+            "out": mesh_out.name(),
             "written": written,
         });
         print_with_at(o, &a.at);
         return Ok(());
     }
-    println!(
+    crate::say!(
         "input: {} ({} vertices, {} faces, mean edge length {:.4})",
         input.name,
         input.data.positions.len(),
         input.data.faces.len(),
         r.mean_edge_length
     );
-    println!(
+    crate::say!(
         "AT u2v0 on normals: alpha {}, lambda {}, eps {:?} (mean edge lengths)",
-        a.at.alpha, a.at.lambda, a.at.eps
+        a.at.alpha,
+        a.at.lambda,
+        a.at.eps
     );
-    println!(
+    crate::say!(
         "rounds: {} in {seconds:.2} s; mean face-normal change {change:.2}°; {sharp} faces on sharp edges (v < 0.5)",
         r.iterations
     );

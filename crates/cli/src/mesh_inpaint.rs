@@ -5,6 +5,7 @@ use crate::mesh_denoise::{
     MeshAtArgs, check_mesh_output, check_v_outputs, load_mesh, observer, print_with_at, progress,
     rounds_json, with_positions, write_v_outputs,
 };
+use crate::stdio::{MeshFormatArg, MeshOut};
 use clap::Args;
 use serde_json::json;
 use std::path::{Path, PathBuf};
@@ -15,19 +16,27 @@ use stokes_phasefield::surfaces::angle_deg;
 /// Arguments of `stokes mesh-inpaint`.
 #[derive(Args, Debug)]
 pub struct MeshInpaintArgs {
-    /// The triangle mesh (.obj, .ply, .off, .mesh). Without it (and without --mask), the
-    /// built-in cube with a patch across one of its edges unknown and scrambled.
+    /// The triangle mesh (.obj, .ply, .off, .mesh; `-` reads standard input). Without it
+    /// (and without --mask), the built-in cube with a patch across one of its edges unknown
+    /// and scrambled.
     #[arg(long, value_name = "FILE")]
     pub mesh: Option<PathBuf>,
+    /// The format of --mesh; without it, the extension, or for `-` the content.
+    #[arg(long, value_enum, value_name = "FORMAT", requires = "mesh")]
+    pub format: Option<MeshFormatArg>,
     /// The unknown faces: a text file with one 0-based face id per line (blank lines and
     /// lines starting with # are skipped).
     #[arg(long, value_name = "FILE")]
     pub mask: Option<PathBuf>,
     #[command(flatten)]
     pub at: MeshAtArgs,
-    /// Where to write the inpainted mesh (same vertices in the same order, same faces).
+    /// Where to write the inpainted mesh (same vertices in the same order, same faces); `-`
+    /// writes standard output, in --out-format.
     #[arg(long, value_name = "FILE", default_value = "inpainted.obj")]
     pub out: PathBuf,
+    /// The format of --out, whatever its name (needed with `--out -`).
+    #[arg(long, value_enum, value_name = "FORMAT")]
+    pub out_format: Option<MeshFormatArg>,
     /// Also write the plain hole filling (the membrane) for comparison.
     #[arg(long, value_name = "FILE")]
     pub plain: Option<PathBuf>,
@@ -44,7 +53,7 @@ pub struct MeshInpaintArgs {
 
 /// Reads a face mask: one 0-based face id per line; errors name the line and the id.
 pub(crate) fn read_mask(path: &Path, faces: usize) -> crate::CliResult<Vec<usize>> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let text = crate::stdio::read_text(path)?;
     let mut ids = Vec::new();
     let mut seen = vec![false; faces];
     for (k, line) in text.lines().enumerate() {
@@ -122,7 +131,7 @@ fn builtin_problem()
 
 /// Runs the command.
 pub fn run(a: &MeshInpaintArgs) -> crate::CliResult<()> {
-    check_mesh_output(&a.out)?;
+    let mesh_out = MeshOut::new("--out", &a.out, a.out_format, a.json)?;
     if let Some(p) = &a.plain {
         check_mesh_output(p)?;
     }
@@ -134,7 +143,7 @@ pub fn run(a: &MeshInpaintArgs) -> crate::CliResult<()> {
         }
         (None, Some(_)) => return Err("--mask needs --mesh".into()),
         (Some(p), Some(m)) => {
-            let i = load_mesh(Some(p), "")?;
+            let i = load_mesh(Some(p), a.format, "")?;
             let mask = read_mask(m, i.data.faces.len())?;
             (i, mask, None)
         }
@@ -150,8 +159,8 @@ pub fn run(a: &MeshInpaintArgs) -> crate::CliResult<()> {
     let seconds = t.elapsed().as_secs_f64();
     let out = with_positions(&input.data, &r.positions);
     let mut written = Vec::new();
-    io::write_mesh(&a.out, &out)?;
-    written.push(a.out.display().to_string());
+    mesh_out.write(&out)?;
+    written.push(mesh_out.name());
     if let Some(p) = &a.plain {
         io::write_mesh(p, &with_positions(&input.data, &plain))?;
         written.push(p.display().to_string());
@@ -190,22 +199,22 @@ pub fn run(a: &MeshInpaintArgs) -> crate::CliResult<()> {
             "rounds": rounds_json(&r),
             "worst_normal_error_deg": errors.map(|(p, q)| json!({"plain": p, "at": q})),
             "seconds": seconds,
-            "out": a.out.display().to_string(),
+            "out": mesh_out.name(),
             "written": written,
         });
         print_with_at(o, &a.at);
         return Ok(());
     }
-    println!(
+    crate::say!(
         "input: {} ({} vertices, {} faces, {} unknown)",
         input.name,
         input.data.positions.len(),
         input.data.faces.len(),
         mask.len()
     );
-    println!("rounds: {} in {seconds:.2} s", r.iterations);
+    crate::say!("rounds: {} in {seconds:.2} s", r.iterations);
     if let Some((p, q)) = errors {
-        println!("worst normal error over the hole: plain filling {p:.2}°, AT {q:.2}°");
+        crate::say!("worst normal error over the hole: plain filling {p:.2}°, AT {q:.2}°");
     }
     for p in &written {
         crate::note!("wrote {p}");

@@ -1,4 +1,4 @@
-//! `stokes operator`: any named DEC operator as a Matrix Market file.
+//! `stokes operator`: any named DEC operator as a Matrix Market or PETSc binary file.
 
 use crate::input::{Input, InputArgs};
 use clap::{Args, ValueEnum};
@@ -38,8 +38,20 @@ const VERTEX_OPERATORS: &[&str] = &[
     "hodge-laplacian0",
 ];
 
+/// The file format of the matrix written.
+#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
+pub enum MatrixFormat {
+    /// Matrix Market coordinate, real general, 1-based (text; entries as stored).
+    Mtx,
+    /// PETSc binary (MatView/MatLoad: big-endian int32 header, row lengths, column indices,
+    /// float64 values; repeated entries summed).
+    Petsc,
+}
+
 /// Arguments of `stokes operator`.
 #[derive(Args, Debug)]
+// the input's --format is --mesh-format here: --format names the matrix written
+#[command(mut_arg("mesh_format", |a| a.long("mesh-format")))]
 pub struct OperatorArgs {
     #[command(flatten)]
     input: InputArgs,
@@ -62,11 +74,15 @@ pub struct OperatorArgs {
     /// of β's values, one per edge in edge order, separated by spaces or newlines.
     #[arg(long, value_name = "FILE")]
     form: Option<PathBuf>,
-    /// The Matrix Market file to write.
+    /// The matrix file to write (in --format); `-` writes standard output.
     #[arg(long, value_name = "FILE.mtx", required_unless_present = "list")]
     out: Option<PathBuf>,
+    /// The format of the matrix written: mtx (Matrix Market) or petsc (PETSc binary);
+    /// by default petsc for an --out ending in .petsc, mtx otherwise.
+    #[arg(long = "format", value_enum, value_name = "FORMAT")]
+    matrix_format: Option<MatrixFormat>,
     /// Also write the cells indexing rows and columns (each as its vertex indices, in its
-    /// orientation), one per line.
+    /// orientation), one per line; `-` writes standard output.
     #[arg(long, value_name = "FILE")]
     cells: Option<PathBuf>,
     /// List the operator names and exit.
@@ -92,6 +108,13 @@ pub fn run(a: &OperatorArgs) -> crate::CliResult<()> {
         return Ok(());
     }
     let op = a.op.as_deref().ok_or("--op is required")?;
+    for (option, path) in [("--out", &a.out), ("--cells", &a.cells)] {
+        match path {
+            Some(p) if crate::stdio::is_dash(p) => crate::stdio::claim(option, a.json)?,
+            Some(p) => crate::mesh_denoise::check_dir(p)?,
+            None => {}
+        }
+    }
     if a.dual == DualChoice::Mixed && !matches!(op, "mass" | "star0" | "star0-inv") {
         return Err(format!(
             "--dual mixed defines only vertex areas: it exists for star0, star0-inv and mass, not {op}"
@@ -185,8 +208,7 @@ fn dispatch<G: Geometry, N: Dimension>(g: G, a: &OperatorArgs, op: &str) -> crat
 /// Reads numbers separated by whitespace, any number per line (one weight per vertex, one
 /// form value per cell); errors name the file, the line and the token.
 fn read_numbers(path: &std::path::Path, what: &str) -> crate::CliResult<Vec<f64>> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("{}: cannot read the {what}s: {e}", path.display()))?;
+    let text = crate::stdio::read_text(path)?;
     let mut w = Vec::new();
     for (line, content) in text.lines().enumerate() {
         for tok in content.split_whitespace() {
@@ -244,9 +266,23 @@ fn write_operator<G: Geometry, N: Dimension>(
         (None, false) => calc.operator_by_name(op)?,
     };
     let out = a.out.as_ref().ok_or("--out is required")?;
-    stokes_complex::io::write_atomic(out, |w| named.matrix.write_matrix_market(w))?;
+    let format = matrix_format(a.matrix_format, out);
+    crate::stdio::write_to(out, |w| match format {
+        MatrixFormat::Mtx => named.matrix.write_matrix_market(w),
+        MatrixFormat::Petsc => stokes_complex::io::petsc::write(
+            w,
+            named.matrix.nrows(),
+            named.matrix.ncols(),
+            named.matrix.triplets(),
+        ),
+    })?;
+    let out_name = if crate::stdio::is_dash(out) {
+        crate::stdio::STDOUT_NAME.to_string()
+    } else {
+        out.display().to_string()
+    };
     if let Some(path) = &a.cells {
-        stokes_complex::io::write_atomic(path, |w| {
+        crate::stdio::write_to(path, |w| {
             write_cells(w, calc.geometry(), "rows", named.rows)?;
             write_cells(w, calc.geometry(), "columns", named.cols)
         })?;
@@ -260,7 +296,8 @@ fn write_operator<G: Geometry, N: Dimension>(
         "diagonal": named.matrix.diagonal().is_some(),
         "row_cells": describe(named.rows),
         "column_cells": describe(named.cols),
-        "out": out.display().to_string(),
+        "out": out_name,
+        "format": format!("{format:?}").to_lowercase(),
     });
     if let (Some(s), Some(e)) = (summary.as_object_mut(), extra.as_object()) {
         for (k, v) in e {
@@ -271,8 +308,7 @@ fn write_operator<G: Geometry, N: Dimension>(
         println!("{summary}");
     } else {
         crate::note!(
-            "wrote {} ({} × {}, {} entries; rows: {}, columns: {})",
-            out.display(),
+            "wrote {out_name} ({} × {}, {} entries; rows: {}, columns: {})",
             named.matrix.nrows(),
             named.matrix.ncols(),
             named.matrix.triplets().len(),
@@ -281,6 +317,20 @@ fn write_operator<G: Geometry, N: Dimension>(
         );
     }
     Ok(())
+}
+
+/// The matrix format asked for, or by default from the extension of `out`.
+fn matrix_format(asked: Option<MatrixFormat>, out: &std::path::Path) -> MatrixFormat {
+    asked.unwrap_or_else(|| {
+        let petsc = out
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("petsc"));
+        if petsc {
+            MatrixFormat::Petsc
+        } else {
+            MatrixFormat::Mtx
+        }
+    })
 }
 
 fn form_names() -> String {

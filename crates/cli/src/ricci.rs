@@ -5,7 +5,6 @@ use serde_json::json;
 use std::f64::consts::PI;
 use std::path::PathBuf;
 use std::time::Instant;
-use stokes_complex::io::read_mesh;
 use stokes_complex::{CellComplex, EdgeLengths, Embedded, SurfaceMesh};
 use stokes_fields::FieldsError;
 use stokes_fields::ricci::{
@@ -38,8 +37,12 @@ pub enum BoundaryArg {
 pub struct RicciArgs {
     /// A triangle mesh (.obj, .ply, .off, .mesh). Without it: a built-in cube projected to
     /// the sphere (12 × 12 squares per side) with cones of one quarter turn at its 8 corners.
+    /// `-` reads standard input.
     #[arg(long, value_name = "FILE")]
     mesh: Option<PathBuf>,
+    /// The format of --mesh; without it, the extension, or for `-` the content.
+    #[arg(long, value_enum, value_name = "FORMAT", requires = "mesh")]
+    format: Option<crate::stdio::MeshFormatArg>,
     /// Cones as VERTEX:λ pairs, λ in quarter turns (target curvature K̄ = λπ/2, λ ≤ 3),
     /// vertex ids 0-based in file order, e.g. "0:1,17:-1".
     #[arg(long, alias = "singularities", value_name = "VERTEX:λ,...")]
@@ -63,7 +66,8 @@ pub struct RicciArgs {
     #[arg(long)]
     no_flips: bool,
     /// The flat layout: OBJ with the input positions as `v`, the layout of the surface cut
-    /// open as `vt`, faces `f v/vt` of the (possibly flipped) intrinsic triangulation.
+    /// open as `vt`, faces `f v/vt` of the (possibly flipped) intrinsic triangulation. `-`
+    /// writes it to standard output.
     #[arg(long, value_name = "FILE.obj")]
     out: PathBuf,
     /// Draw the layout (faces coloured by the conformal factor) to this PNG.
@@ -142,12 +146,15 @@ fn parse_cones(s: &str, scale: f64, what: &str) -> crate::CliResult<Vec<Cone>> {
 
 /// Runs the command.
 pub fn run(a: &RicciArgs) -> crate::CliResult<()> {
+    let to_stdout = crate::stdio::is_dash(&a.out);
+    if to_stdout {
+        crate::stdio::claim("--out", a.json)?;
+    }
     let (surface, name, default_cones): (Embedded<SurfaceMesh>, String, Vec<Cone>) = match &a.mesh {
-        Some(p) => (
-            read_mesh(p)?.to_surface()?,
-            p.display().to_string(),
-            Vec::new(),
-        ),
+        Some(p) => {
+            let (m, name) = crate::stdio::read_mesh(p, a.format)?;
+            (m.to_surface()?, name, Vec::new())
+        }
         None => {
             let (s, corners) = stokes_complex::generators::cube_sphere(12)?;
             let cones = corners.iter().map(|&v| Cone::quarter_turns(v, 1)).collect();
@@ -219,31 +226,49 @@ pub fn run(a: &RicciArgs) -> crate::CliResult<()> {
             iterations,
             max_error,
             tolerance,
-        }) if a.json => {
-            println!(
-                "{}",
-                json!({
-                    "input": name,
-                    "converged": false,
-                    "iterations": iterations,
-                    "max_curvature_error": max_error,
-                    "tolerance": tolerance,
-                    "flips": null,
-                    "seconds": seconds,
-                })
-            );
-            return Err(FieldsError::RicciNoConvergence {
-                iterations,
-                max_error,
-                tolerance,
+        }) => {
+            // with --json, these fields join the error object: one object on stdout
+            let report = json!({
+                "input": name,
+                "converged": false,
+                "iterations": iterations,
+                "max_curvature_error": max_error,
+                "tolerance": tolerance,
+                "flips": null,
+                "seconds": seconds,
+            });
+            return Err(crate::exit::Reported {
+                report: report.as_object().cloned().unwrap_or_default(),
+                error: Box::new(FieldsError::RicciNoConvergence {
+                    iterations,
+                    max_error,
+                    tolerance,
+                }),
             }
             .into());
         }
         Err(e) => return Err(e.into()),
     };
     let layout = flat.layout()?;
-    layout.write_obj(&a.out, Some(surface.positions()))?;
-    crate::note!("wrote {}", a.out.display());
+    if to_stdout {
+        let mut bytes = Vec::new();
+        layout.write_obj_to(&mut bytes, Some(surface.positions()))?;
+        crate::stdio::write_to(&a.out, |w| {
+            w.write_all(&bytes)
+                .map_err(|source| stokes_complex::io::IoError::Io {
+                    path: PathBuf::new(),
+                    source,
+                })
+        })?;
+    } else {
+        layout.write_obj(&a.out, Some(surface.positions()))?;
+        crate::note!("wrote {}", a.out.display());
+    }
+    let out_name = if to_stdout {
+        crate::stdio::STDOUT_NAME.to_string()
+    } else {
+        a.out.display().to_string()
+    };
     if let Some(png) = &a.png {
         // the layout as a flat mesh, one vertex per corner, faces coloured by mean u
         let positions: Vec<[f64; 3]> = layout.uv().iter().map(|q| [q[0], q[1], 0.0]).collect();
@@ -288,11 +313,11 @@ pub fn run(a: &RicciArgs) -> crate::CliResult<()> {
                 "vertices": mesh.num_vertices(),
                 "faces": mesh.num_faces(),
                 "seconds": seconds,
-                "out": a.out.display().to_string(),
+                "out": out_name,
             })
         );
     } else {
-        println!(
+        crate::say!(
             "converged in {} Newton steps ({:.3} s): max |K − K̄| = {:.3e}, {} flips",
             flat.iterations(),
             seconds,

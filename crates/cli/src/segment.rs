@@ -17,8 +17,12 @@ pub struct SegmentArgs {
     /// joined across edges of high v after AT denoising of the normals
     /// (`stokes mesh-denoise`'s loop and defaults; --alpha, --lambda, --eps are the
     /// image's, see --mesh-alpha, --mesh-lambda). --out is then a PLY coloured by region.
+    /// `-` reads standard input.
     #[arg(long, value_name = "FILE", conflicts_with_all = ["image", "builtin", "mask"])]
     pub mesh: Option<PathBuf>,
+    /// The format of --mesh; without it, the extension, or for `-` the content.
+    #[arg(long, value_enum, value_name = "FORMAT", requires = "mesh")]
+    pub format: Option<crate::stdio::MeshFormatArg>,
     /// With --mesh: the fidelity weight α of the normals.
     #[arg(
         long,
@@ -46,7 +50,8 @@ pub struct SegmentArgs {
     pub min_fraction: f64,
     /// Where to write the label image (one distinct colour per region; .png or .ppm), or
     /// with --mesh the labelled mesh (.ply: face colours and a face property `label`).
-    /// Default segments.png, or segments.ply with --mesh.
+    /// Default segments.png, or segments.ply with --mesh. With --mesh, `-` writes the PLY to
+    /// standard output.
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
     /// Also write the restored image u.
@@ -84,14 +89,14 @@ fn run_mesh(a: &SegmentArgs, path: &std::path::Path) -> crate::CliResult<()> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("segments.ply"));
-    check_ext(&out, "ply")?;
+    let mesh_out = crate::stdio::MeshOut::ply("--out", &out, a.json)?;
     if let Some(p) = &a.edges {
         check_ext(p, "ply")?;
     }
     if !a.threshold.is_finite() {
         return Err(format!("--threshold must be a number, got {}", a.threshold).into());
     }
-    let input = load_mesh(Some(path), "")?;
+    let input = load_mesh(Some(path), a.format, "")?;
     let options = MeshOptions {
         alpha: a.mesh_alpha,
         lambda: a.mesh_lambda,
@@ -117,8 +122,8 @@ fn run_mesh(a: &SegmentArgs, path: &std::path::Path) -> crate::CliResult<()> {
         s.labels.iter().map(|&l| l as f64).collect(),
     )];
     let mut written = Vec::new();
-    io::write_mesh(&out, &m)?;
-    written.push(out.display().to_string());
+    mesh_out.write(&m)?;
+    written.push(mesh_out.name());
     if let Some(p) = &a.edges {
         io::write_mesh(p, &crate::mesh_denoise::v_mesh(&input.data, &r))?;
         written.push(p.display().to_string());
@@ -144,23 +149,25 @@ fn run_mesh(a: &SegmentArgs, path: &std::path::Path) -> crate::CliResult<()> {
                 "min_fraction": a.min_fraction,
                 "alpha": a.mesh_alpha,
                 "lambda": a.mesh_lambda,
-                "out": out.display().to_string(),
+                "out": mesh_out.name(),
                 "written": written,
             })
         );
         return Ok(());
     }
-    println!(
+    crate::say!(
         "input: {} ({} vertices, {} faces)",
         input.name,
         input.data.positions.len(),
         input.data.faces.len()
     );
-    println!(
+    crate::say!(
         "AT on normals: alpha {}, lambda {} (mean edge lengths); {} rounds",
-        a.mesh_alpha, a.mesh_lambda, r.iterations
+        a.mesh_alpha,
+        a.mesh_lambda,
+        r.iterations
     );
-    println!("regions: {} (sizes {:?})", s.regions, s.sizes);
+    crate::say!("regions: {} (sizes {:?})", s.regions, s.sizes);
     for p in &written {
         crate::note!("wrote {p}");
     }

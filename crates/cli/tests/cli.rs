@@ -28,11 +28,17 @@ fn json(args: &[&str]) -> Value {
     serde_json::from_slice(&out.stdout).expect("stdout is exactly one JSON object")
 }
 
-/// Fails with exit status 1 and exactly one line on stderr, nothing on stdout.
+/// Fails with exit status 1 and exactly one line on stderr, nothing on stdout (with
+/// `--json`, the one JSON error object).
 fn fails(args: &[&str]) -> String {
     let out = stokes(args);
     assert_eq!(out.status.code(), Some(1), "{args:?} should fail");
-    assert!(out.stdout.is_empty());
+    if args.contains(&"--json") {
+        let v: Value = serde_json::from_slice(&out.stdout).expect("one JSON error object");
+        assert!(v["error"]["kind"].is_string(), "{v}");
+    } else {
+        assert!(out.stdout.is_empty());
+    }
     let err = String::from_utf8_lossy(&out.stderr).to_string();
     assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
     err
