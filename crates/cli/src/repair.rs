@@ -2,6 +2,7 @@
 //! takes — weld, drop degenerate and duplicate faces, split non-manifold edges and vertices,
 //! remove small components, fill small holes, orient (see `stokes_complex::repair`).
 
+use crate::stdio::{MeshFormatArg, MeshOut};
 use clap::Args;
 use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
@@ -12,12 +13,19 @@ use stokes_complex::{ComplexError, SurfaceMesh};
 /// Arguments of `stokes repair`.
 #[derive(Args, Debug)]
 pub struct RepairArgs {
-    /// The mesh to repair (.obj, .ply, .off, .mesh).
+    /// The mesh to repair (.obj, .ply, .off, .mesh); `-` reads standard input.
     #[arg(long, value_name = "FILE")]
     mesh: PathBuf,
-    /// Where to write the repaired mesh (format by extension; .ply is written binary).
+    /// The format of --mesh; without it, the extension, or for `-` the content.
+    #[arg(long, value_enum, value_name = "FORMAT")]
+    format: Option<MeshFormatArg>,
+    /// Where to write the repaired mesh (format by extension; .ply is written binary); `-`
+    /// writes standard output, in --out-format.
     #[arg(long, value_name = "FILE")]
     out: PathBuf,
+    /// The format of --out, whatever its name (needed with `--out -`).
+    #[arg(long, value_enum, value_name = "FORMAT")]
+    out_format: Option<MeshFormatArg>,
     /// Weld vertices closer than TOL times the bounding-box diagonal (0: exact duplicates
     /// only). Off by default.
     #[arg(long, value_name = "TOL", allow_negative_numbers = true)]
@@ -132,8 +140,8 @@ fn write_maps(path: &Path, r: &Repaired) -> Result<(), IoError> {
 
 /// Runs the command.
 pub fn run(a: &RepairArgs) -> crate::CliResult<()> {
-    io::MeshFormat::from_path(&a.out)?; // before the work
-    let input = io::read_mesh(&a.mesh)?;
+    let out = MeshOut::new("--out", &a.out, a.out_format, a.json)?; // before the work
+    let (input, name) = crate::stdio::read_mesh(&a.mesh, a.format)?;
     let mut opts = RepairOptions::default();
     opts.weld = a.weld;
     opts.min_component_faces = a.min_component;
@@ -143,7 +151,7 @@ pub fn run(a: &RepairArgs) -> crate::CliResult<()> {
         return Err(format!(
             "repair left no face of the {} in {}: {} degenerate, {} duplicate, {} in components of fewer than {} faces",
             input.faces.len(),
-            a.mesh.display(),
+            name,
             r.report.degenerate_faces,
             r.report.duplicate_faces,
             r.report.faces_removed,
@@ -151,7 +159,7 @@ pub fn run(a: &RepairArgs) -> crate::CliResult<()> {
         )
         .into());
     }
-    io::write_mesh(&a.out, &r.mesh)?;
+    out.write(&r.mesh)?;
     if let Some(p) = &a.maps {
         write_maps(p, &r)?;
     }
@@ -163,8 +171,8 @@ pub fn run(a: &RepairArgs) -> crate::CliResult<()> {
             .map(|&(k, _, n)| (k.to_string(), json!(n)))
             .collect();
         let doc = json!({
-            "input": a.mesh.display().to_string(),
-            "output": a.out.display().to_string(),
+            "input": name,
+            "output": out.name(),
             "maps": a.maps.as_ref().map(|p| p.display().to_string()),
             "options": {
                 "weld": a.weld,
@@ -179,7 +187,7 @@ pub fn run(a: &RepairArgs) -> crate::CliResult<()> {
         println!("{doc}");
     } else {
         for (_, text, n) in rows {
-            println!("{text}: {n}");
+            crate::say!("{text}: {n}");
         }
         let line = |s: &Value| {
             format!(
@@ -193,13 +201,13 @@ pub fn run(a: &RepairArgs) -> crate::CliResult<()> {
                 }
             )
         };
-        println!("before: {}", line(&before));
-        println!(
+        crate::say!("before: {}", line(&before));
+        crate::say!(
             "after: {} ({} components)",
             line(&after),
             r.report.components
         );
-        crate::note!("wrote {}", a.out.display());
+        crate::note!("wrote {}", out.name());
     }
     Ok(())
 }

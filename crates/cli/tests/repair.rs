@@ -313,3 +313,37 @@ fn bad_input_fails_with_one_line_and_writes_nothing() {
     // usage errors are clap's (status 2)
     assert_eq!(stokes(&["repair", "--mesh", t]).status.code(), Some(2));
 }
+
+#[test]
+fn repair_reads_and_writes_standard_streams() {
+    use std::io::Write;
+    // a book of three triangles on edge (1, 2), through a pipe in both directions
+    let obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nv 0 0 1\nf 1 2 3\nf 2 4 3\nf 2 3 5\n";
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_stokes"))
+        .args(["repair", "--mesh", "-", "--out", "-", "--out-format", "obj"])
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("run stokes");
+    child
+        .stdin
+        .take()
+        .expect("stdin")
+        .write_all(obj.as_bytes())
+        .expect("write");
+    let out = child.wait_with_output().expect("wait");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let mesh = stokes_complex::io::MeshFormat::Obj
+        .read(&out.stdout)
+        .expect("stdout is an OBJ");
+    assert_eq!(mesh.faces.len(), 3);
+    // the branching edge is cut: each of the three faces gets its own copy of both of its
+    // endpoints (two copies more of vertex 1 and of vertex 2)
+    assert_eq!(mesh.positions.len(), 9);
+    stokes_complex::SurfaceMesh::new(mesh.positions.len(), &mesh.faces).expect("a manifold");
+}
