@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 B=${STOKES_BIN:-target/release/stokes}
 mkdir -p docs/cli
 for c in info convert operator spectrum homology harmonic ricci crossfield denoise segment \
-    mesh-denoise mesh-inpaint features gallery; do
+    mesh-denoise mesh-inpaint features repair gallery; do
     {
         echo "# stokes $c"
         echo
