@@ -272,7 +272,11 @@ fn assemble(
 ///
 /// # Errors
 /// [`FieldsError::FieldInvalidParameter`] for `n = 0`, `max_iterations = 0` or a tolerance
-/// that is not positive; [`FieldsError::Dec`] if the factorisation or a solve fails.
+/// that is not positive; [`FieldsError::Dec`] if the factorisation or a solve fails, and
+/// [`stokes_dec::DecError::NoConvergence`] (inside [`FieldsError::Dec`], with the residual
+/// reached and the tolerance) when the eigensolver stops at its cap — Krylov–Schur at its
+/// restart limit, inverse power iteration after `max_iterations` iterations whose Rayleigh
+/// quotient still changes by more than `tolerance`, relative. A returned field has converged.
 ///
 /// ```
 /// use stokes_complex::generators;
@@ -403,7 +407,11 @@ fn krylov_pencil(
 }
 
 /// The smallest eigenvector by inverse power iteration on the real representation; returns
-/// it interleaved (re, im) and the number of iterations.
+/// it interleaved (re, im) and the number of iterations. Converged when the Rayleigh quotient
+/// `λₖ = uₖᵀAuₖ` (`uₖ` M-normalised) changes by at most `tolerance · |λₖ| + 100 ε_mach ·
+/// tr A / tr M` (the second term its rounding level, which matters where `λ₁ = 0`) after at
+/// least three iterations; otherwise [`stokes_dec::DecError::NoConvergence`] with the last
+/// relative change `|λₖ − λₖ₋₁| / |λₖ|` as the residual.
 fn inverse_power(
     conn: &Connection<'_>,
     edges: &[DualEdge],
@@ -432,11 +440,20 @@ fn inverse_power(
     };
     let nrm = m_norm(&u);
     u.iter_mut().for_each(|x| *x /= nrm);
+    // the rounding level of the Rayleigh quotient: 100 ε_mach times the spectrum's scale
+    // tr A / tr M (changes below it are noise, as where λ₁ = 0)
+    let tr_a: f64 = 2.0 * edges.iter().map(|e| e.w).sum::<f64>();
+    let tr_m: f64 = conn.face_areas().iter().sum();
+    let floor = if tr_m > 0.0 {
+        100.0 * f64::EPSILON * tr_a / tr_m
+    } else {
+        0.0
+    };
     let mut au = vec![0.0; 2 * nf];
     let mut lambda = f64::INFINITY;
-    let mut iterations = 0;
+    // the relative change of the Rayleigh quotient in the last iteration
+    let mut change = f64::INFINITY;
     for it in 0..opts.max_iterations {
-        iterations = it + 1;
         for (x, m) in u.iter_mut().zip(&mass) {
             *x *= m;
         }
@@ -450,13 +467,22 @@ fn inverse_power(
         u.iter_mut().for_each(|x| *x /= nrm);
         apply(edges, &u, &mut au);
         let l: f64 = u.iter().zip(&au).map(|(a, b)| a * b).sum();
-        let done = (l - lambda).abs() <= opts.tolerance * l.abs().max(f64::MIN_POSITIVE);
+        let step = (l - lambda).abs();
+        change = step / l.abs().max(f64::MIN_POSITIVE);
         lambda = l;
-        if done && it >= 2 {
-            break;
+        if step <= opts.tolerance * l.abs() + floor && it >= 2 {
+            return Ok((u, it + 1));
         }
     }
-    Ok((u, iterations))
+    Err(FieldsError::Dec(stokes_dec::DecError::NoConvergence {
+        what: format!(
+            "inverse power iteration of the smoothest field ({} iterations; the residual is \
+             the relative change of the Rayleigh quotient in the last one)",
+            opts.max_iterations
+        ),
+        residual: change,
+        tolerance: opts.tolerance,
+    }))
 }
 
 /// The smoothness energy per area of a unit n-direction field,
@@ -908,4 +934,54 @@ pub fn vertex_field_energy(
     check_angles("vertex field angles", nv, &field.angles)?;
     let e = rayleigh_numerator(&primal_edges(conn, field.n), field.n, &field.angles);
     Ok(e / vertex_areas(conn).iter().sum::<f64>())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use stokes_complex::generators;
+    use stokes_dec::DecError;
+
+    #[test]
+    fn inverse_power_iteration_reports_its_cap_with_the_residual() {
+        let sphere = generators::icosphere(2).unwrap();
+        let conn = Connection::from_embedding(&sphere).unwrap();
+        let opts = |max_iterations, tolerance| SmoothestOptions {
+            n: 4,
+            solver: EigenSolver::InversePower,
+            max_iterations,
+            tolerance,
+        };
+        // one iteration cannot meet the criterion (it compares two Rayleigh quotients)
+        for (max_iterations, tolerance) in [(1, 1e-10), (3, 1e-300)] {
+            match smoothest_field(&conn, &opts(max_iterations, tolerance)) {
+                Err(FieldsError::Dec(DecError::NoConvergence {
+                    what,
+                    residual,
+                    tolerance: t,
+                })) => {
+                    assert!(what.contains("inverse power"), "{what}");
+                    assert_eq!(t, tolerance);
+                    assert!(residual > tolerance, "{residual} vs {tolerance}");
+                }
+                other => panic!("cap {max_iterations}: expected NoConvergence, got {other:?}"),
+            }
+        }
+        // a looser tolerance is met within the cap (the smallest eigenvalues of the sphere
+        // cluster, so inverse iteration is slow), near the eigenvalue Krylov–Schur finds
+        let s = smoothest_field(&conn, &opts(200, 1e-6)).unwrap();
+        assert!(s.iterations >= 3 && s.iterations < 200, "{}", s.iterations);
+        let k = smoothest_field(&conn, &SmoothestOptions::default()).unwrap();
+        assert!(
+            (s.eigenvalue - k.eigenvalue).abs() <= 1e-3 * k.eigenvalue,
+            "{} vs {}",
+            s.eigenvalue,
+            k.eigenvalue
+        );
+        assert_eq!(
+            s.field.indices(&conn).unwrap().iter().sum::<i32>(),
+            8,
+            "Poincaré–Hopf: 4χ"
+        );
+    }
 }

@@ -82,13 +82,21 @@ fn check_smoothest(m: &Embedded<SurfaceMesh>, chi: i32) {
         (4, EigenSolver::Krylov),
         (4, EigenSolver::InversePower),
     ] {
+        // inverse iteration converges slowly where the smallest eigenvalues cluster (the
+        // icosahedral symmetry of the sphere): its criterion, the relative change of the
+        // Rayleigh quotient, is met at 10⁻⁶ within the cap, not at the default 10⁻¹⁰ (which
+        // is reported as a non-convergence, see the direction module's tests)
+        let tolerance = match solver {
+            EigenSolver::Krylov => SmoothestOptions::default().tolerance,
+            EigenSolver::InversePower => 1e-6,
+        };
         let s = smoothest_field(
             &conn,
             &SmoothestOptions {
                 n,
                 solver,
                 max_iterations: 200,
-                ..Default::default()
+                tolerance,
             },
         )
         .unwrap();
