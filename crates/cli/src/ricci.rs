@@ -215,29 +215,29 @@ pub fn run(a: &RicciArgs) -> crate::CliResult<()> {
     let seconds = start.elapsed().as_secs_f64();
     let flat = match result {
         Ok(f) => f,
-        Err(FieldsError::RicciNoConvergence {
-            iterations,
-            max_error,
-            tolerance,
-        }) if a.json => {
-            println!(
-                "{}",
-                json!({
-                    "input": name,
-                    "converged": false,
-                    "iterations": iterations,
-                    "max_curvature_error": max_error,
-                    "tolerance": tolerance,
-                    "flips": null,
-                    "seconds": seconds,
-                })
-            );
-            return Err(FieldsError::RicciNoConvergence {
+        Err(e @ FieldsError::RicciNoConvergence { .. }) if a.json => {
+            if let FieldsError::RicciNoConvergence {
                 iterations,
                 max_error,
                 tolerance,
+                limiting_face,
+            } = &e
+            {
+                println!(
+                    "{}",
+                    json!({
+                        "input": name,
+                        "converged": false,
+                        "iterations": iterations,
+                        "max_curvature_error": max_error,
+                        "tolerance": tolerance,
+                        "limiting_face": limiting_face,
+                        "flips": null,
+                        "seconds": seconds,
+                    })
+                );
             }
-            .into());
+            return Err(e.into());
         }
         Err(e) => return Err(e.into()),
     };

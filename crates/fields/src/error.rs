@@ -128,9 +128,11 @@ pub enum FieldsError {
         /// What is wrong.
         reason: String,
     },
-    /// Ricci flow: the iteration cap was reached before max |K − K̄| fell below the tolerance.
+    /// Ricci flow: the iteration cap was reached before max |K − K̄| fell below the tolerance
+    /// (the metric reached is valid — every face a Euclidean triangle — but not flat enough).
     #[error(
-        "Ricci flow did not converge in {iterations} iterations: max |K − K̄| = {max_error:e} (tolerance {tolerance:e})"
+        "Ricci flow did not converge in {iterations} iterations: max |K − K̄| = {max_error:e} (tolerance {tolerance:e}){}",
+        limiting_face_note(*.limiting_face)
     )]
     RicciNoConvergence {
         /// Newton iterations done.
@@ -139,6 +141,10 @@ pub enum FieldsError {
         max_error: f64,
         /// The requested tolerance.
         tolerance: f64,
+        /// The face whose triangle inequality cut the last line search short (a longer
+        /// trial step would have degenerated it), if one did: a flow that stalls against a
+        /// degenerating triangle (circle packings, vertex scaling without flips) names it.
+        limiting_face: Option<usize>,
     },
     /// Ricci flow: the metric of a face violates the triangle inequality and no step could
     /// be taken that keeps every face a Euclidean triangle (without flips, or with a circle
@@ -175,4 +181,14 @@ pub enum FieldsError {
     /// Ricci flow: writing the layout failed.
     #[error(transparent)]
     RicciIo(#[from] stokes_complex::io::IoError),
+}
+
+/// The suffix of [`FieldsError::RicciNoConvergence`]'s message naming the limiting face.
+fn limiting_face_note(face: Option<usize>) -> String {
+    match face {
+        Some(f) => format!(
+            "; the last step was cut short because a longer one breaks the triangle inequality of face {f}"
+        ),
+        None => String::new(),
+    }
 }

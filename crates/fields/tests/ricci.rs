@@ -476,6 +476,7 @@ fn validation_errors_carry_the_numbers() {
             iterations,
             max_error,
             tolerance,
+            ..
         }) => {
             assert_eq!(iterations, 1);
             assert!(max_error > 1e-10 && max_error.is_finite());
@@ -538,28 +539,61 @@ fn layout_writes_an_obj_with_texture_coordinates() {
 }
 
 #[test]
-fn inversive_packing_fails_typed_where_yamabe_converges() {
+fn inversive_packing_stalls_at_its_cap_where_yamabe_converges() {
     // a thin torus with a 3-quarter-turn cone next to a −3 one
     let t = generators::torus(2.0, 0.3, 40, 8).unwrap();
     let l = EdgeLengths::from_embedding(&t).unwrap();
     let cones = [Cone::quarter_turns(0, 3), Cone::quarter_turns(1, -3)];
     converged(t.complex(), &l, &cones, "torus, cones 3 and −3");
-    let options = RicciOptions {
-        scheme: Scheme::Inversive,
-        ..Default::default()
-    };
-    match run(t.complex(), &l, &cones, &options) {
-        Err(FieldsError::RicciTriangleInequality {
-            iteration,
-            face,
-            lengths,
-        }) => {
-            assert!(face < t.num_cells(2));
-            assert_eq!(iteration, options.max_iterations);
-            let [a, b, c] = lengths;
-            assert!(a >= b + c || b >= a + c || c >= a + b, "{lengths:?}");
+    // the inversive packing and vertex scaling without flips stall against a degenerating
+    // face: every step is cut short by its triangle inequality. At the cap that is a
+    // non-convergence with the residual reached (the accepted metric is valid), naming the
+    // face — not a triangle-inequality error about a trial step that was never taken
+    for (what, options) in [
+        (
+            "inversive",
+            RicciOptions {
+                scheme: Scheme::Inversive,
+                ..Default::default()
+            },
+        ),
+        (
+            "no flips, capped at 1",
+            RicciOptions {
+                flips: false,
+                max_iterations: 1,
+                ..Default::default()
+            },
+        ),
+        (
+            "inversive, capped at 2",
+            RicciOptions {
+                scheme: Scheme::Inversive,
+                max_iterations: 2,
+                ..Default::default()
+            },
+        ),
+    ] {
+        let mut events = Vec::new();
+        match ricci_flow(t.complex(), &l, &cones, &options, |e| events.push(*e)) {
+            Err(FieldsError::RicciNoConvergence {
+                iterations,
+                max_error,
+                tolerance,
+                limiting_face,
+            }) => {
+                assert_eq!(iterations, options.max_iterations, "{what}");
+                assert_eq!(tolerance, options.tolerance, "{what}");
+                assert!(max_error > tolerance && max_error.is_finite(), "{what}");
+                // the residual is that of the last accepted metric, as the observer saw it
+                let last = events.last().unwrap();
+                assert_eq!(last.iteration, iterations, "{what}");
+                assert_eq!(last.max_curvature_error, max_error, "{what}");
+                let face = limiting_face.unwrap_or_else(|| panic!("{what}: no limiting face"));
+                assert!(face < t.num_cells(2), "{what}");
+            }
+            other => panic!("{what}: expected a non-convergence, got {other:?}"),
         }
-        other => panic!("expected a triangle-inequality error, got {other:?}"),
     }
 }
 

@@ -781,9 +781,8 @@ const GAUSS8: [(f64, f64); 8] = [
 /// if the input metric or (without flips / for circle packings) every trial step breaks a
 /// triangle inequality; [`FieldsError::RicciLineSearch`] if no step decreases the energy;
 /// [`FieldsError::RicciFlipLimit`] if a Delaunay pass does not terminate;
-/// [`FieldsError::RicciNoConvergence`] at the iteration cap (or
-/// [`FieldsError::RicciTriangleInequality`] naming the face when the last step was cut short
-/// because a longer one broke that face's triangle inequality);
+/// [`FieldsError::RicciNoConvergence`] at the iteration cap, with the final `max |K − K̄|`
+/// (and the face whose triangle inequality cut the last step short, if one did);
 /// [`FieldsError::FieldInvalidParameter`] for a non-positive tolerance or Armijo constant
 /// outside (0, 1); [`FieldsError::FieldLengthMismatch`] if the lengths are not one per edge;
 /// [`FieldsError::Dec`] if a linear solve fails.
@@ -930,7 +929,7 @@ pub fn ricci_flow(
     let mut step = 0.0;
     // the face that cut the last line search short (a trial step broke its triangle
     // inequality), if any
-    let mut blocked: Option<(usize, [f64; 3])> = None;
+    let mut blocked: Option<usize> = None;
     let mut iteration = 0;
     loop {
         let g = flow.gradient(&ev);
@@ -946,18 +945,14 @@ pub fn ricci_flow(
             break;
         }
         if iteration >= options.max_iterations {
-            // a flow that stalled against a degenerating triangle reports that triangle
-            if let Some((face, lengths)) = blocked {
-                return Err(FieldsError::RicciTriangleInequality {
-                    iteration,
-                    face,
-                    lengths,
-                });
-            }
+            // the current metric is valid (every accepted step keeps every face Euclidean):
+            // the cap is a non-convergence, whatever cut the last line search short; a flow
+            // that stalled against a degenerating triangle names that triangle
             return Err(FieldsError::RicciNoConvergence {
                 iterations: iteration,
                 max_error: err,
                 tolerance: options.tolerance,
+                limiting_face: blocked,
             });
         }
         let delta = newton.step(&flow, &u, &g, flip_log.len(), iteration)?;
@@ -1028,7 +1023,7 @@ pub fn ricci_flow(
                 u = ut;
                 step = t;
                 iteration += 1;
-                blocked = last_bad;
+                blocked = last_bad.map(|(face, _)| face);
             }
             None => {
                 return Err(match last_bad {
