@@ -49,7 +49,7 @@ pub fn is_numerical(e: &(dyn Error + 'static)) -> bool {
     if let Some(e) = e.downcast_ref::<PhaseFieldError>() {
         return match e {
             PhaseFieldError::Dec(d) => dec_is_numerical(d),
-            PhaseFieldError::NotConverged { .. } => true,
+            PhaseFieldError::NotConverged { .. } | PhaseFieldError::NonFiniteResult { .. } => true,
             _ => false,
         };
     }
@@ -82,6 +82,19 @@ mod tests {
             n: 10,
         }));
         assert_eq!(code(&*wrapped), NUMERICAL);
+        // a NaN where a regularised normal should be is a numerical failure too
+        let nan: Box<dyn Error> = Box::new(PhaseFieldError::NonFiniteResult {
+            what: "regularised vector",
+            cell: 4,
+        });
+        assert_eq!(code(&*nan), NUMERICAL);
+        let capped: Box<dyn Error> = Box::new(FieldsError::RicciNoConvergence {
+            iterations: 1,
+            max_error: 0.2,
+            tolerance: 1e-10,
+            limiting_face: Some(7),
+        });
+        assert_eq!(code(&*capped), NUMERICAL);
         let bad: Box<dyn Error> = "no such file".into();
         assert_eq!(code(&*bad), BAD_INPUT);
         let bad: Box<dyn Error> = Box::new(TopologyError::NonOrientable);

@@ -187,6 +187,14 @@ pub fn run(a: &FeaturesArgs) -> crate::CliResult<()> {
                 "lambda": a.lambda,
                 "eps": a.eps,
                 "iterations": f.iterations,
+                "converged": f.stages.iter().all(|s| s.converged),
+                "stages": f.stages.iter().map(|s| json!({
+                    "epsilon": s.epsilon,
+                    "iterations": s.iterations,
+                    "converged": s.converged,
+                    "max_dv": s.max_dv,
+                })).collect::<Vec<_>>(),
+                "zero_normals": f.zero_normals.len(),
                 "feature_surfels": low,
                 "seconds": seconds,
                 "out": a.out.display().to_string(),
@@ -208,6 +216,26 @@ pub fn run(a: &FeaturesArgs) -> crate::CliResult<()> {
         "alternations: {} in {seconds:.2} s; {low} surfels on features (v < 0.5)",
         f.iterations
     );
+    let capped: Vec<String> = f
+        .stages
+        .iter()
+        .filter(|s| !s.converged)
+        .map(|s| format!("ε = {} (Δv = {:.1e})", s.epsilon, s.max_dv))
+        .collect();
+    if !capped.is_empty() {
+        println!(
+            "not converged: the alternation stopped at its cap of {} at {}",
+            options.max_iter,
+            capped.join(", ")
+        );
+    }
+    if !f.zero_normals.is_empty() {
+        println!(
+            "{} surfels with a zero regularised normal kept their estimated normal (first: {})",
+            f.zero_normals.len(),
+            f.zero_normals[0]
+        );
+    }
     for p in &written {
         crate::note!("wrote {p}");
     }

@@ -256,10 +256,57 @@ pub(crate) fn rounds_json(r: &MeshRestoration) -> Value {
             .map(|x| json!({
                 "round": x.round,
                 "alternations": x.alternations,
+                "at_converged": x.at_converged,
+                "zero_normals": x.zero_normals,
                 "max_move": (x.max_move * 1e6).round() / 1e6,
             }))
             .collect::<Vec<_>>()
     )
+}
+
+/// Adds to the JSON object `o` whether the restoration's loops converged — `converged`
+/// (the rounds stopped because no vertex moved more than the tolerance) and `at_converged`
+/// (every AT stage of every round met its tolerance) — and `zero_normals`, the number of
+/// faces whose regularised normal was zero in the last round.
+pub(crate) fn add_convergence(o: &mut Value, r: &MeshRestoration) {
+    if let Some(m) = o.as_object_mut() {
+        m.insert("converged".into(), json!(r.converged));
+        m.insert(
+            "at_converged".into(),
+            json!(r.rounds.iter().all(|x| x.at_converged)),
+        );
+        m.insert("zero_normals".into(), json!(r.zero_normals.len()));
+    }
+}
+
+/// The lines a mesh command prints about a loop that stopped at its cap or faces without
+/// a regularised normal (none when everything converged).
+pub(crate) fn print_convergence(r: &MeshRestoration, max_rounds: usize) {
+    if !r.converged {
+        println!(
+            "not converged: stopped at the cap of {max_rounds} rounds (last vertex move {:.2e} mean edge lengths)",
+            r.rounds.last().map_or(f64::NAN, |x| x.max_move)
+        );
+    }
+    let capped: Vec<String> = r
+        .rounds
+        .iter()
+        .filter(|x| !x.at_converged)
+        .map(|x| x.round.to_string())
+        .collect();
+    if !capped.is_empty() {
+        println!(
+            "AT alternation stopped at its cap in rounds {}",
+            capped.join(", ")
+        );
+    }
+    if !r.zero_normals.is_empty() {
+        println!(
+            "{} faces with a zero regularised normal kept their face normal (first: {})",
+            r.zero_normals.len(),
+            r.zero_normals[0]
+        );
+    }
 }
 
 /// Checks the optional `--edges` (PLY) and `--png` outputs of the mesh commands before any
@@ -331,7 +378,7 @@ pub fn run(a: &MeshDenoiseArgs) -> crate::CliResult<()> {
     let change = normal_change(&input.surface, input.surface.positions(), &r.positions)?;
     let sharp = r.face_v.iter().filter(|&&v| v < 0.5).count();
     if a.json {
-        let o = json!({
+        let mut o = json!({
             "input": input.name,
             "vertices": input.data.positions.len(),
             "faces": input.data.faces.len(),
@@ -344,6 +391,7 @@ pub fn run(a: &MeshDenoiseArgs) -> crate::CliResult<()> {
             "out": a.out.display().to_string(),
             "written": written,
         });
+        add_convergence(&mut o, &r);
         print_with_at(o, &a.at);
         return Ok(());
     }
@@ -362,6 +410,7 @@ pub fn run(a: &MeshDenoiseArgs) -> crate::CliResult<()> {
         "rounds: {} in {seconds:.2} s; mean face-normal change {change:.2}°; {sharp} faces on sharp edges (v < 0.5)",
         r.iterations
     );
+    print_convergence(&r, options.outer_iterations);
     for p in &written {
         crate::note!("wrote {p}");
     }

@@ -2,8 +2,8 @@
 //! Ambrosio–Tortorelli model (α = 0 on the masked faces), against plain hole filling.
 
 use crate::mesh_denoise::{
-    MeshAtArgs, check_mesh_output, check_v_outputs, load_mesh, observer, print_with_at, progress,
-    rounds_json, with_positions, write_v_outputs,
+    MeshAtArgs, add_convergence, check_mesh_output, check_v_outputs, load_mesh, observer,
+    print_convergence, print_with_at, progress, rounds_json, with_positions, write_v_outputs,
 };
 use clap::Args;
 use serde_json::json;
@@ -180,7 +180,7 @@ pub fn run(a: &MeshInpaintArgs) -> crate::CliResult<()> {
         None => None,
     };
     if a.json {
-        let o = json!({
+        let mut o = json!({
             "input": input.name,
             "vertices": input.data.positions.len(),
             "faces": input.data.faces.len(),
@@ -193,6 +193,7 @@ pub fn run(a: &MeshInpaintArgs) -> crate::CliResult<()> {
             "out": a.out.display().to_string(),
             "written": written,
         });
+        add_convergence(&mut o, &r);
         print_with_at(o, &a.at);
         return Ok(());
     }
@@ -204,6 +205,7 @@ pub fn run(a: &MeshInpaintArgs) -> crate::CliResult<()> {
         mask.len()
     );
     println!("rounds: {} in {seconds:.2} s", r.iterations);
+    print_convergence(&r, options.outer_iterations);
     if let Some((p, q)) = errors {
         println!("worst normal error over the hole: plain filling {p:.2}°, AT {q:.2}°");
     }

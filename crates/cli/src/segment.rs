@@ -131,23 +131,22 @@ fn run_mesh(a: &SegmentArgs, path: &std::path::Path) -> crate::CliResult<()> {
         written.push(p.display().to_string());
     }
     if a.json {
-        println!(
-            "{}",
-            json!({
-                "input": input.name,
-                "vertices": input.data.positions.len(),
-                "faces": input.data.faces.len(),
-                "regions": s.regions,
-                "sizes": s.sizes,
-                "iterations": r.iterations,
-                "threshold": a.threshold,
-                "min_fraction": a.min_fraction,
-                "alpha": a.mesh_alpha,
-                "lambda": a.mesh_lambda,
-                "out": out.display().to_string(),
-                "written": written,
-            })
-        );
+        let mut o = json!({
+            "input": input.name,
+            "vertices": input.data.positions.len(),
+            "faces": input.data.faces.len(),
+            "regions": s.regions,
+            "sizes": s.sizes,
+            "iterations": r.iterations,
+            "threshold": a.threshold,
+            "min_fraction": a.min_fraction,
+            "alpha": a.mesh_alpha,
+            "lambda": a.mesh_lambda,
+            "out": out.display().to_string(),
+            "written": written,
+        });
+        crate::mesh_denoise::add_convergence(&mut o, &r);
+        println!("{o}");
         return Ok(());
     }
     println!(
@@ -161,6 +160,7 @@ fn run_mesh(a: &SegmentArgs, path: &std::path::Path) -> crate::CliResult<()> {
         a.mesh_alpha, a.mesh_lambda, r.iterations
     );
     println!("regions: {} (sizes {:?})", s.regions, s.sizes);
+    crate::mesh_denoise::print_convergence(&r, options.outer_iterations);
     for p in &written {
         crate::note!("wrote {p}");
     }

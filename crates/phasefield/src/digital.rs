@@ -75,14 +75,21 @@ pub struct Features {
     pub surface: DigitalSurface,
     /// The estimated unit normal per surfel.
     pub estimated: Vec<[f64; 3]>,
-    /// The regularised unit normal u/|u| per surfel.
+    /// The regularised unit normal u/|u| per surfel (the estimated one where u = 0, see
+    /// [`zero_normals`](Self::zero_normals)).
     pub normals: Vec<[f64; 3]>,
+    /// The surfels whose regularised u was (numerically) zero, so without a direction: they
+    /// keep their estimated normal ([`crate::surfaces::from_channels_unit`]).
+    pub zero_normals: Vec<usize>,
     /// v per pointel.
     pub v: Vec<f64>,
     /// v per surfel (the mean over its pointels).
     pub surfel_v: Vec<f64>,
     /// AT alternations done.
     pub iterations: usize,
+    /// One record per ε stage, with whether it converged (the change of v fell below
+    /// [`FeatureOptions::tol`]) or stopped at [`FeatureOptions::max_iter`].
+    pub stages: Vec<crate::model::StageRecord>,
 }
 
 /// The centre of a surfel, in voxel units.
@@ -233,7 +240,8 @@ pub fn smallest_eigenvector(m: [[f64; 3]; 3]) -> [f64; 3] {
 ///
 /// # Errors
 /// [`PhaseFieldError::Complex`] for an empty volume; the estimator's, the schedule's and
-/// the model's errors.
+/// the model's errors; [`PhaseFieldError::NonFiniteResult`] naming the surfel whose
+/// regularised normal is not finite.
 pub fn features(
     volume: &BinaryVolume,
     options: &FeatureOptions,
@@ -259,14 +267,16 @@ pub fn features(
         None,
         observer,
     )?;
-    let normals = from_channels_unit(&r.u, &estimated);
+    let unit = from_channels_unit(&r.u, &estimated)?;
     let surfel_v = face_mean(&surface, &r.v)?;
     Ok(Features {
         estimated,
-        normals,
+        normals: unit.vectors,
+        zero_normals: unit.zero,
         surfel_v,
         v: r.v,
         iterations: r.report.iterations,
+        stages: r.report.stages,
         surface,
     })
 }

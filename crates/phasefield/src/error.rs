@@ -86,6 +86,15 @@ pub enum PhaseFieldError {
         /// The relative residual reached.
         residual: f64,
     },
+    /// A computed value that must be finite is not (a numerical failure upstream, e.g. a
+    /// singular system whose solve returned NaN).
+    #[error("the {what} of cell {cell} is not finite")]
+    NonFiniteResult {
+        /// What the value is.
+        what: &'static str,
+        /// The cell (face or surfel id, 0-based).
+        cell: usize,
+    },
     /// A face of a mesh is not a triangle (the mesh methods need triangles).
     #[error("face {face} has {vertices} vertices; the mesh methods need triangles")]
     NotTriangle {

@@ -154,6 +154,13 @@ pub struct RoundRecord {
     pub alternations: usize,
     /// The largest vertex move of the round, in mean edge lengths.
     pub max_move: f64,
+    /// Whether every ε stage of the round's AT alternation converged (the change of v fell
+    /// below [`MeshOptions::at_tol`]) rather than stopping at [`MeshOptions::at_max_iter`].
+    pub at_converged: bool,
+    /// Faces whose regularised normal u was (numerically) zero in this round, so without a
+    /// direction: they kept their current face normal
+    /// ([`crate::surfaces::from_channels_unit`]).
+    pub zero_normals: usize,
 }
 
 /// Progress of the mesh methods.
@@ -185,6 +192,12 @@ pub struct MeshRestoration {
     pub face_v: Vec<f64>,
     /// Rounds done.
     pub iterations: usize,
+    /// Whether the loop stopped because no vertex moved more than [`MeshOptions::tol`] in
+    /// the last round (false: it stopped at [`MeshOptions::outer_iterations`]).
+    pub converged: bool,
+    /// The faces (increasing) whose regularised normal was (numerically) zero in the last
+    /// round and kept the face normal instead (see [`RoundRecord::zero_normals`]).
+    pub zero_normals: Vec<usize>,
     /// One record per round.
     pub rounds: Vec<RoundRecord>,
     /// The mean edge length of the input, the length unit of the parameters.
@@ -574,6 +587,8 @@ fn restore(
     let mut state: Option<FaceField> = None;
     let mut rounds = Vec::new();
     let mut normals = Vec::new();
+    let mut zero_normals = Vec::new();
+    let mut converged = false;
     for round in 1..=o.outer_iterations {
         let (g, _) = face_normals(&tris, &x)?;
         let schedule = if state.is_some() { &last } else { &full };
@@ -585,7 +600,9 @@ fn restore(
                 event,
             })
         })?;
-        normals = from_channels_unit(&r.u, &g);
+        let unit = from_channels_unit(&r.u, &g)?;
+        normals = unit.vectors;
+        zero_normals = unit.zero;
         let target = if round >= o.snap_from {
             snap_crack_faces(&tris, &x, &normals, &r.v)
         } else {
@@ -601,11 +618,14 @@ fn restore(
             round,
             alternations: r.report.iterations,
             max_move: moved,
+            at_converged: r.report.stages.iter().all(|s| s.converged),
+            zero_normals: zero_normals.len(),
         };
         observer(MeshEvent::Round(&rec));
         rounds.push(rec);
         state = Some(r);
         if moved < o.tol {
+            converged = true;
             break;
         }
     }
@@ -617,6 +637,8 @@ fn restore(
         v,
         face_v,
         iterations: rounds.len(),
+        converged,
+        zero_normals,
         rounds,
         mean_edge_length: h,
     })
@@ -627,7 +649,8 @@ fn restore(
 /// # Errors
 /// [`PhaseFieldError::NotTriangle`], [`PhaseFieldError::DegenerateFace`],
 /// [`PhaseFieldError::NonPositiveStar`] (circumcentric dual), invalid options, the model's
-/// errors.
+/// errors; [`PhaseFieldError::NonFiniteResult`] naming a face whose regularised normal is not
+/// finite.
 pub fn denoise_mesh(
     mesh: &Embedded<SurfaceMesh>,
     options: &MeshOptions,

@@ -165,22 +165,66 @@ pub fn to_channels(n: &[[f64; 3]]) -> Vec<Vec<f64>> {
     (0..3).map(|c| n.iter().map(|x| x[c]).collect()).collect()
 }
 
-/// Unit vectors from three channels; a (numerically) zero vector is replaced by the one of
-/// `fallback` at the same index.
-pub fn from_channels_unit(u: &[Vec<f64>], fallback: &[[f64; 3]]) -> Vec<[f64; 3]> {
-    fallback
-        .iter()
-        .enumerate()
-        .map(|(i, &f)| {
-            let x = [u[0][i], u[1][i], u[2][i]];
-            let n = norm(x);
-            if n > 1e-12 && n.is_finite() {
-                [x[0] / n, x[1] / n, x[2] / n]
-            } else {
-                f
-            }
-        })
-        .collect()
+/// Unit vectors from three channels, with the cells where the vector had no direction.
+#[derive(Clone, Debug, PartialEq)]
+pub struct UnitVectors {
+    /// `x/|x|` per cell, or the fallback vector where `x` is (numerically) zero.
+    pub vectors: Vec<[f64; 3]>,
+    /// The cells (in increasing order) whose vector was (numerically) zero,
+    /// `|x| ≤ 10⁻⁸ maxⱼ |xⱼ|`, and got the fallback instead.
+    pub zero: Vec<usize>,
+}
+
+/// Unit vectors `x/|x|` from three channels (`x = (u[0][i], u[1][i], u[2][i])`); a
+/// (numerically) zero vector, `|x| ≤ 10⁻⁸ maxⱼ |xⱼ|` (rounding level of the solve that
+/// produced it, relative to the field's scale), has no direction and is replaced by the one
+/// of `fallback` at the same index — the cell is listed in [`UnitVectors::zero`], so a caller
+/// reports how many.
+///
+/// # Errors
+/// [`PhaseFieldError::LengthMismatch`] unless there are three channels of one value per
+/// fallback vector; [`PhaseFieldError::NonFiniteResult`] naming the first cell whose vector
+/// is not finite (a failed solve upstream: nothing is silently replaced).
+pub fn from_channels_unit(
+    u: &[Vec<f64>],
+    fallback: &[[f64; 3]],
+) -> Result<UnitVectors, PhaseFieldError> {
+    let n = fallback.len();
+    if u.len() != 3 {
+        return Err(PhaseFieldError::LengthMismatch {
+            what: "vector channels (x, y, z)",
+            expected: 3,
+            got: u.len(),
+        });
+    }
+    if let Some(ch) = u.iter().find(|ch| ch.len() != n) {
+        return Err(PhaseFieldError::LengthMismatch {
+            what: "vector channel values (one per cell)",
+            expected: n,
+            got: ch.len(),
+        });
+    }
+    let x = |i: usize| [u[0][i], u[1][i], u[2][i]];
+    if let Some(i) = (0..n).find(|&i| !x(i).iter().all(|c| c.is_finite())) {
+        return Err(PhaseFieldError::NonFiniteResult {
+            what: "regularised vector",
+            cell: i,
+        });
+    }
+    let tiny = 1e-8 * (0..n).map(|i| norm(x(i))).fold(0.0f64, f64::max);
+    let mut zero = Vec::new();
+    let mut vectors = Vec::with_capacity(n);
+    for (i, &f) in fallback.iter().enumerate() {
+        let x = x(i);
+        let l = norm(x);
+        if l > tiny && l > 0.0 {
+            vectors.push([x[0] / l, x[1] / l, x[2] / l]);
+        } else {
+            zero.push(i);
+            vectors.push(f);
+        }
+    }
+    Ok(UnitVectors { vectors, zero })
 }
 
 /// The Euclidean norm.
@@ -202,4 +246,76 @@ pub fn angle_deg(a: [f64; 3], b: [f64; 3]) -> f64 {
     let dot = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
     // atan2 is accurate at every angle (acos is not near 0 and 180°)
     norm(cross).atan2(dot).to_degrees()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn zero_vectors_are_reported_and_non_finite_ones_are_errors() {
+        let fallback = [[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]];
+        // cell 1 has no direction (|x| = 5·10⁻⁹ ≤ 10⁻⁸ · 5): it keeps its fallback and is
+        // listed
+        let u = vec![
+            vec![3.0, 5e-9, 0.0],
+            vec![4.0, 0.0, -2.0],
+            vec![0.0, 0.0, 0.0],
+        ];
+        let r = from_channels_unit(&u, &fallback).unwrap();
+        assert_eq!(r.zero, vec![1]);
+        assert_eq!(r.vectors[0], [0.6, 0.8, 0.0]);
+        assert_eq!(r.vectors[1], fallback[1]);
+        assert_eq!(r.vectors[2], [0.0, -1.0, 0.0]);
+        // a NaN (or infinite) vector is an error naming its cell, never replaced
+        for bad in [f64::NAN, f64::INFINITY] {
+            let mut u = u.clone();
+            u[2][2] = bad;
+            assert_eq!(
+                from_channels_unit(&u, &fallback),
+                Err(PhaseFieldError::NonFiniteResult {
+                    what: "regularised vector",
+                    cell: 2
+                })
+            );
+        }
+        // wrong shapes are typed errors, not panics
+        assert!(matches!(
+            from_channels_unit(&u[..2], &fallback),
+            Err(PhaseFieldError::LengthMismatch { .. })
+        ));
+        assert!(matches!(
+            from_channels_unit(&u, &fallback[..2]),
+            Err(PhaseFieldError::LengthMismatch { .. })
+        ));
+    }
+
+    #[test]
+    fn an_unknown_face_between_opposite_normals_is_reported_without_a_direction() {
+        use stokes_complex::CubicalComplex;
+        // three pixels in a row: +z, unknown, −z. By symmetry AT fills the middle one with
+        // u = 0 (the mean of its neighbours), which has no direction
+        let grid = CubicalComplex::grid(&[3, 1], 1.0).unwrap();
+        let calc = Calculus::<_, Dim2>::new(&grid).unwrap();
+        let data = [[0.0, 0.0, 1.0], [0.0, 0.0, 1.0], [0.0, 0.0, -1.0]];
+        let r = regularize_face_field(
+            &calc,
+            &to_channels(&data),
+            Some(&[true, false, true]),
+            1.0,
+            &Schedule {
+                lambdas: vec![0.01],
+                ..Schedule::default()
+            },
+            SolverStrategy::Direct,
+            None,
+            |_| {},
+        )
+        .unwrap();
+        assert!(r.u.iter().all(|ch| ch[1].abs() <= 1e-10), "{:?}", r.u);
+        let unit = from_channels_unit(&r.u, &data).unwrap();
+        assert_eq!(unit.zero, vec![1]);
+        assert_eq!(unit.vectors[1], data[1]);
+        assert!(unit.vectors[0][2] > 0.99 && unit.vectors[2][2] < -0.99);
+    }
 }
