@@ -159,6 +159,7 @@ pub struct ExactSolver<'c, G: Geometry, N: Dimension> {
     pins: Vec<usize>,
     component: Vec<u32>,
     mean_weights: Vec<f64>,
+    plain_mean_components: Vec<usize>,
     n_components: usize,
 }
 
@@ -170,9 +171,11 @@ where
     /// Assembles and factorises the pinned Laplacian.
     ///
     /// # Errors
-    /// [`TopologyError::Dec`] for a degenerate ⋆₁ ([`DecError::DegenerateCell`]) or a
+    /// [`TopologyError::Dec`] for a degenerate ⋆₁ ([`DecError::DegenerateCell`]), a
     /// Laplacian that is not positive definite once pinned ([`DecError::NotPositiveDefinite`]:
-    /// too many negative circumcentric weights — use another dual).
+    /// too many negative circumcentric weights — use another dual), a dual structure without
+    /// ⋆₀ ([`DecError::Unsupported`]) or a ⋆₀ that is not finite ([`DecError::NonFinite`]
+    /// naming the vertex).
     pub fn new(calc: &'c Calculus<G, N>) -> Result<Self, TopologyError> {
         let d0 = calc.operator_by_name("d0")?.matrix;
         let star1 = diagonal_of(calc, "star1")?;
@@ -194,17 +197,29 @@ where
         let system = DirichletSystem::with_ordering(&l, &pins, ordering)
             .map_err(|e| explain(e, &star1, "exact part (d₀ᵀ⋆₁d₀ η = d₀ᵀ⋆₁ω)"))?;
         // ⋆₀-weighted means where the component's ⋆₀ has a positive sum, plain means otherwise
-        let star0 = diagonal_of(calc, "star0").unwrap_or_else(|_| vec![1.0; calc.num_cells(0)]);
+        // (a component without area, such as a lone edge, or one whose signed circumcentric
+        // ⋆₀ sums to ≤ 0); those components are reported, and a ⋆₀ that is missing or not
+        // finite is an error rather than replaced
+        let star0 = diagonal_of(calc, "star0")?;
+        if let Some(v) = star0.iter().position(|x| !x.is_finite()) {
+            return Err(DecError::NonFinite {
+                what: "⋆₀ (the weights of the potential's mean)",
+                index: v,
+            }
+            .into());
+        }
         let mut sums = vec![0.0; comps.count];
         for (v, &c) in comps.vertex_component.iter().enumerate() {
             sums[c as usize] += star0[v];
         }
+        let plain_mean_components: Vec<usize> =
+            (0..comps.count).filter(|&c| !(sums[c] > 0.0)).collect();
         let mean_weights = comps
             .vertex_component
             .iter()
             .enumerate()
             .map(|(v, &c)| {
-                if sums[c as usize] > 0.0 && star0[v].is_finite() {
+                if sums[c as usize] > 0.0 {
                     star0[v]
                 } else {
                     1.0
@@ -219,8 +234,17 @@ where
             pins,
             component: comps.vertex_component,
             mean_weights,
+            plain_mean_components,
             n_components: comps.count,
         })
+    }
+
+    /// The connected components (by index of [`CellComplex::connected_components`], in
+    /// increasing order) on which [`potential`](Self::potential) is shifted to plain mean
+    /// zero instead of ⋆₀-weighted mean zero, because the component's ⋆₀ sums to ≤ 0 (no
+    /// area, or negative signed circumcentric areas). Empty in the usual case.
+    pub fn plain_mean_components(&self) -> &[usize] {
+        &self.plain_mean_components
     }
 
     /// The calculus.
@@ -234,7 +258,8 @@ where
     }
 
     /// The potential η of the exact part of ω: the solution of d₀ᵀ⋆₁d₀ η = d₀ᵀ⋆₁ω with
-    /// ⋆₀-weighted mean zero on each connected component.
+    /// ⋆₀-weighted mean zero on each connected component (plain mean zero on those of
+    /// [`plain_mean_components`](Self::plain_mean_components)).
     ///
     /// # Errors
     /// [`DecError::WrongComplex`] for a form of another calculus; a non-finite solution.
@@ -580,7 +605,8 @@ pub struct HodgeDecomposition {
     pub coexact: Form<D1, Primal>,
     /// The harmonic part h = ω − dη − δΩ: d₁h = 0 and d₀ᵀ⋆₁h = 0.
     pub harmonic: Form<D1, Primal>,
-    /// The potential η (a primal 0-form, ⋆₀-weighted mean zero per component).
+    /// The potential η (a primal 0-form, ⋆₀-weighted mean zero per component, see
+    /// [`ExactSolver::plain_mean_components`] for the exceptions).
     pub potential: Form<D0, Primal>,
     /// The copotential Ω (a primal 2-form, Dirichlet Ω = 0 beyond the boundary).
     pub copotential: Form<D2, Primal>,
@@ -728,6 +754,68 @@ mod tests {
                 assert!((x - y).abs() < 1e-12 * (1.0 + y.abs()), "{x} vs {y}");
             }
         }
+    }
+
+    /// The barycentric dual with its ⋆₀ (the dual volumes of vertices) changed by `edit`.
+    struct EditedStar0(fn(&mut Option<Vec<f64>>));
+
+    impl stokes_dec::DualStructure for EditedStar0 {
+        fn name(&self) -> &str {
+            "edited barycentric"
+        }
+        fn volumes(&self, g: &dyn Geometry) -> Result<stokes_dec::Volumes, DecError> {
+            let mut v = stokes_dec::Barycentric.volumes(g)?;
+            (self.0)(&mut v.dual[0]);
+            Ok(v)
+        }
+    }
+
+    #[test]
+    fn the_potential_falls_back_to_plain_means_only_where_star0_sums_to_zero() {
+        let torus = generators::torus(2.0, 0.7, 8, 6).unwrap();
+        let omega: Vec<f64> = (0..torus.num_cells(1))
+            .map(|e| ((e * 7 % 5) as f64) - 2.0)
+            .collect();
+        // the usual case: ⋆₀-weighted mean zero, no fallback
+        let calc = Calculus::<_, Dim2>::with_dual(&torus, stokes_dec::Barycentric).unwrap();
+        let exact = ExactSolver::new(&calc).unwrap();
+        assert!(exact.plain_mean_components().is_empty());
+        let star0 = diagonal_of(&calc, "star0").unwrap();
+        let eta = exact.potential(&calc.form(omega.clone()).unwrap()).unwrap();
+        let weighted: f64 = eta.values().iter().zip(&star0).map(|(a, b)| a * b).sum();
+        let plain: f64 = eta.values().iter().sum();
+        assert!(weighted.abs() < 1e-12, "{weighted}");
+        assert!(plain.abs() > 1e-6, "the test needs the two means to differ");
+        // ⋆₀ = 0 everywhere (a component without area): the named case, plain means, reported
+        let calc = Calculus::<_, Dim2>::with_dual(
+            &torus,
+            EditedStar0(|d| d.iter_mut().flatten().for_each(|x| *x = 0.0)),
+        )
+        .unwrap();
+        let exact = ExactSolver::new(&calc).unwrap();
+        assert_eq!(exact.plain_mean_components(), &[0]);
+        let eta = exact.potential(&calc.form(omega).unwrap()).unwrap();
+        assert!(eta.values().iter().sum::<f64>().abs() < 1e-12);
+        // a non-finite ⋆₀ at one vertex is an error naming it (it used to get weight 1)
+        let calc = Calculus::<_, Dim2>::with_dual(
+            &torus,
+            EditedStar0(|d| {
+                if let Some(d) = d {
+                    d[5] = f64::NAN;
+                }
+            }),
+        )
+        .unwrap();
+        assert!(matches!(
+            ExactSolver::new(&calc),
+            Err(TopologyError::Dec(DecError::NonFinite { index: 5, .. }))
+        ));
+        // a dual without ⋆₀ is an error (it used to give unit weights silently)
+        let calc = Calculus::<_, Dim2>::with_dual(&torus, EditedStar0(|d| *d = None)).unwrap();
+        assert!(matches!(
+            ExactSolver::new(&calc),
+            Err(TopologyError::Dec(DecError::Unsupported { .. }))
+        ));
     }
 
     #[test]
