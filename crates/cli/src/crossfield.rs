@@ -405,6 +405,8 @@ pub fn run(a: &CrossfieldArgs) -> crate::CliResult<()> {
         .iter()
         .map(|s| json!({"vertex": s.vertex, "index": s.index}))
         .collect();
+    let sum: i64 = singular.iter().map(|s| s.index as i64).sum();
+    let n_chi = a.n as i64 * chi;
     if a.json {
         println!(
             "{}",
@@ -416,7 +418,10 @@ pub fn run(a: &CrossfieldArgs) -> crate::CliResult<()> {
                 "faces": mesh.num_faces(),
                 "euler_characteristic": chi,
                 "singularities": list,
-                "index_sum": singular.iter().map(|s| s.index as i64).sum::<i64>(),
+                "index_sum": sum,
+                "n_chi": n_chi,
+                "index_sum_is_n_chi": sum == n_chi,
+                "boundary": has_boundary(mesh),
                 "details": extra,
                 "seconds": seconds,
                 "wrote": wrote,
@@ -435,9 +440,9 @@ pub fn run(a: &CrossfieldArgs) -> crate::CliResult<()> {
             .map(|s| format!("{}:{}", s.vertex, s.index))
             .collect();
         println!(
-            "singularities (vertex:index in 1/{} turns, sum {} = nχ): {}",
+            "singularities (vertex:index in 1/{} turns, {}): {}",
             a.n,
-            singular.iter().map(|s| s.index as i64).sum::<i64>(),
+            index_sum_text(sum, n_chi, has_boundary(mesh)),
             shown.join(",")
         );
         for w in &wrote {
@@ -445,6 +450,23 @@ pub fn run(a: &CrossfieldArgs) -> crate::CliResult<()> {
         }
     }
     Ok(())
+}
+
+/// Whether the mesh has a boundary edge.
+fn has_boundary(mesh: &SurfaceMesh) -> bool {
+    (0..mesh.num_edges()).any(|e| mesh.is_boundary_edge(e))
+}
+
+/// "sum S = nχ" when Poincaré–Hopf holds for the indices found, else the two numbers and
+/// why they may differ (on a surface with boundary the interior indices need not sum to nχ).
+fn index_sum_text(sum: i64, n_chi: i64, boundary: bool) -> String {
+    if sum == n_chi {
+        format!("sum {sum} = nχ")
+    } else if boundary {
+        format!("sum {sum} ≠ nχ = {n_chi}: the surface has a boundary")
+    } else {
+        format!("sum {sum} ≠ nχ = {n_chi}")
+    }
 }
 
 fn prescribed_or_aligned_on_vertices(a: &CrossfieldArgs) -> bool {
@@ -484,6 +506,7 @@ fn run_vertices(
     )];
     write_mesh(&out, &data)?;
     let sum: i64 = singular.iter().map(|s| s.index as i64).sum();
+    let n_chi = a.n as i64 * chi;
     if a.json {
         let list: Vec<_> = singular
             .iter()
@@ -501,6 +524,9 @@ fn run_vertices(
                 "euler_characteristic": chi,
                 "singularities": list,
                 "index_sum": sum,
+                "n_chi": n_chi,
+                "index_sum_is_n_chi": sum == n_chi,
+                "boundary": has_boundary(mesh),
                 "details": {"eigenvalue": s.eigenvalue, "iterations": s.iterations},
                 "seconds": seconds,
                 "wrote": [out.display().to_string()],
@@ -519,8 +545,9 @@ fn run_vertices(
             .map(|s| format!("{}:{}", s.face, s.index))
             .collect();
         println!(
-            "singular faces (face:index in 1/{} turns, sum {sum} = nχ): {}",
+            "singular faces (face:index in 1/{} turns, {}): {}",
             a.n,
+            index_sum_text(sum, n_chi, has_boundary(mesh)),
             shown.join(",")
         );
         crate::note!("wrote {}", out.display());
