@@ -226,6 +226,7 @@ pub fn run(a: &RicciArgs) -> crate::CliResult<()> {
             iterations,
             max_error,
             tolerance,
+            limiting_face,
         }) => {
             // with --json, these fields join the error object: one object on stdout
             let report = json!({
@@ -234,6 +235,7 @@ pub fn run(a: &RicciArgs) -> crate::CliResult<()> {
                 "iterations": iterations,
                 "max_curvature_error": max_error,
                 "tolerance": tolerance,
+                "limiting_face": limiting_face,
                 "flips": null,
                 "seconds": seconds,
             });
@@ -243,6 +245,7 @@ pub fn run(a: &RicciArgs) -> crate::CliResult<()> {
                     iterations,
                     max_error,
                     tolerance,
+                    limiting_face,
                 }),
             }
             .into());

@@ -123,13 +123,12 @@ fn dirty_meshes_are_reported_not_fatal() {
 
 #[test]
 fn bad_files_fail_with_one_line() {
-    let cases: [(&str, &[u8]); 6] = [
+    let cases: [(&str, &[u8]); 5] = [
         ("trunc.ply", b"ply\nformat binary_little_endian 1.0\nelement vertex 1000000000\nproperty float x\nproperty float y\nproperty float z\nend_header\n\x00\x00"),
         ("garbage.obj", b"v 0 0 zero\n"),
         ("range.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n"),
         ("nan.off", b"OFF\n3 1 0\n0 0 0\n1 0 nan\n0 1 0\n3 0 1 2\n"),
         ("empty.obj", b""),
-        ("repeat.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 2 3 1\n"),
     ];
     for (name, bytes) in cases {
         let p = tmp(name);
@@ -139,6 +138,12 @@ fn bad_files_fail_with_one_line() {
     }
     fails(&["info", "--mesh", "/nonexistent/file.obj"]);
     fails(&["info", "--mesh", "model.xyz"]);
+    // a repeated face: `info` describes the file (and names the repetition), a method that
+    // needs a surface refuses it in one line
+    let p = tmp("repeat.obj");
+    std::fs::write(&p, b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 2 3 1\n").unwrap();
+    let err = fails(&["harmonic", "--mesh", p.to_str().unwrap()]);
+    assert!(err.contains("repeats"), "{err}");
 }
 
 #[test]
