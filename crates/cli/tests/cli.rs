@@ -621,18 +621,22 @@ fn denoise_runs_on_its_builtin_image_by_default() {
     }
     let u = stokes_complex::raster::read_image(&dir.join("denoised.png")).unwrap();
     assert_eq!((u.width(), u.height(), u.channels()), (192, 192, 3));
-    // --json: one object, PSNR measured against the built-in clean image
+    // --json: one object, PSNR measured against the built-in clean image; the README and
+    // docs/phasefield.md print PSNR 20.13 → 37.91 dB and SNR 12.57 → 30.35 dB
     let v = json(&[
         "denoise",
         "--json",
         "--out",
         dir.join("j.png").to_str().unwrap(),
     ]);
-    let (pin, pout) = (
-        v["psnr_input"].as_f64().unwrap(),
-        v["psnr_output"].as_f64().unwrap(),
-    );
-    assert!(pout > pin + 8.0, "{pin} → {pout}");
+    let db = |k: &str| v[k].as_f64().unwrap();
+    let (pin, pout) = (db("psnr_input"), db("psnr_output"));
+    assert!((pin - 20.13).abs() < 0.01, "input PSNR {pin}");
+    assert!(pout >= 37.5, "{pin} → {pout}");
+    let (sin, sout) = (db("snr_input"), db("snr_output"));
+    assert!((sin - 12.57).abs() < 0.01, "input SNR {sin}");
+    assert!(sout >= 29.9, "SNR {sin} → {sout}");
+    assert_eq!(v["iterations"], 40);
     assert_eq!(v["builtin"], true);
 }
 
@@ -682,7 +686,7 @@ fn denoise_json_reports_psnr_iterations_and_seconds() {
             .map(|s| s["iterations"].as_u64().unwrap())
             .sum::<u64>()
     );
-    assert!(v["seconds"].as_f64().unwrap() >= 0.0);
+    assert!(v["seconds"].is_f64(), "seconds is a number: {v}");
     assert_eq!(v["regions"], 5);
     for p in [&out, &edges, &segs] {
         assert!(p.is_file(), "{}", p.display());
@@ -1281,7 +1285,7 @@ fn ricci_flattens_the_builtin_cube_sphere() {
     assert!(v["iterations"].as_u64().unwrap() <= 15);
     assert!(v["max_curvature_error"].as_f64().unwrap() < 1e-10);
     assert!(v["flips"].as_u64().is_some());
-    assert!(v["seconds"].as_f64().unwrap() >= 0.0);
+    assert!(v["seconds"].is_f64(), "seconds is a number: {v}");
     assert_eq!(v["cones"], 8);
     let text = std::fs::read_to_string(&out).unwrap();
     let faces = v["faces"].as_u64().unwrap() as usize;

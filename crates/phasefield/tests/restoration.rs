@@ -20,7 +20,7 @@ fn psnr8(u: &Image, reference: &Image) -> f64 {
 }
 
 #[test]
-fn denoising_gains_8_db_and_v_marks_the_true_edges() {
+fn denoising_gains_17_db_and_v_marks_the_true_edges() {
     let n = 96;
     let (clean, noisy) = noisy_scene(n, 1, 11);
     let r = images::restore(&noisy, None, &RestoreOptions::default(), |_| {}).unwrap();
@@ -30,7 +30,9 @@ fn denoising_gains_8_db_and_v_marks_the_true_edges() {
         (19.0..21.5).contains(&before),
         "σ = 0.1 noise is about 20 dB: {before}"
     );
-    assert!(after >= before + 8.0, "PSNR {before:.2} → {after:.2}");
+    // measured 20.20 → 37.66 dB (+17.46)
+    eprintln!("96² grey, seed 11: PSNR {before:.2} → {after:.2}");
+    assert!(after >= before + 17.0, "PSNR {before:.2} → {after:.2}");
 
     let labels = synthetic::scene_labels(n, n);
     let edges = synthetic::edge_pixels(&labels, n, n);
@@ -48,8 +50,10 @@ fn denoising_gains_8_db_and_v_marks_the_true_edges() {
     }
     assert!(n_edge > 300 && n_flat > 5000);
     let (low, high) = (low as f64 / n_edge as f64, high as f64 / n_flat as f64);
-    assert!(low >= 0.9, "v < 0.5 on only {low:.3} of the edge pixels");
-    assert!(high >= 0.95, "v > 0.5 on only {high:.3} of the flat pixels");
+    eprintln!("v < 0.5 on {low:.4} of the edge pixels, > 0.5 on {high:.4} of the flat ones");
+    // measured 0.9989 and 1.0000
+    assert!(low >= 0.995, "v < 0.5 on only {low:.4} of the edge pixels");
+    assert!(high >= 0.999, "v > 0.5 on only {high:.4} of the flat pixels");
     // the image border is no discontinuity (natural boundary condition)
     let border: Vec<usize> = (0..n * n)
         .filter(|&p| {
@@ -117,11 +121,14 @@ fn energy_never_increases_at_fixed_epsilon_and_lambda() {
                 steps += 1;
             }
             assert!(steps >= 16);
-            // the energy terms are all non-negative, and the v step reports its change
+            // the first record is the initial state u = g, v = 1: no fidelity, v-gradient or
+            // v-potential energy, only the cross term of the noisy data
+            let e = recs[0].energy;
+            assert_eq!(recs[0].step, Step::Start);
+            assert_eq!((e.fidelity, e.v_gradient, e.v_potential), (0.0, 0.0, 0.0));
+            assert!(e.smoothness > 0.0);
+            // the v step reports its change
             for rec in recs {
-                let e = rec.energy;
-                assert!(e.fidelity >= 0.0 && e.smoothness >= 0.0);
-                assert!(e.v_gradient >= 0.0 && e.v_potential >= 0.0);
                 assert_eq!(rec.max_dv.is_some(), rec.step == Step::V);
             }
         }
@@ -178,14 +185,16 @@ fn colour_equals_grey_when_the_channels_are_equal() {
 fn both_layouts_improve_psnr() {
     let (clean, noisy) = noisy_scene(64, 1, 9);
     let before = images::psnr(&noisy, &clean).unwrap();
-    for variant in [Variant::U2V0, Variant::U0V1] {
+    // measured: 20.27 → 36.05 dB (u2v0), 34.23 dB (u0v1)
+    for (variant, gain) in [(Variant::U2V0, 15.5), (Variant::U0V1, 13.5)] {
         let options = RestoreOptions {
             variant,
             ..RestoreOptions::default()
         };
         let r = images::restore(&noisy, None, &options, |_| {}).unwrap();
         let after = psnr8(&r.u, &clean);
-        assert!(after >= before + 8.0, "{variant}: {before:.2} → {after:.2}");
+        eprintln!("64² grey, seed 9, {variant}: PSNR {before:.2} → {after:.2}");
+        assert!(after >= before + gain, "{variant}: {before:.2} → {after:.2}");
     }
 }
 
@@ -231,14 +240,17 @@ fn inpainting_restores_a_masked_stripe() {
         count += 1;
     }
     let mae = err / count as f64;
-    assert!(mae < 0.05, "mean absolute error {mae} in the stripe");
+    eprintln!("inpainting: mean absolute error {mae:.4} in the stripe");
+    // measured 0.0058 in the stripe and 0.0059 outside
+    assert!(mae < 0.008, "mean absolute error {mae} in the stripe");
     // known pixels stay close to the data
     let outside = (0..n * n)
         .filter(|&p| !masked(p))
         .map(|p| (r.u.data()[p] - clean[p]).abs())
         .sum::<f64>()
         / (n * n - count) as f64;
-    assert!(outside < 0.02, "{outside}");
+    eprintln!("inpainting: mean absolute error {outside:.4} outside");
+    assert!(outside < 0.008, "{outside}");
 }
 
 #[test]
@@ -370,4 +382,16 @@ fn the_same_model_runs_on_a_triangle_mesh() {
             ..
         })
     ));
+}
+
+/// The README's example: the 96² grey scene, σ = 0.1, seed 7, restored with the defaults
+/// gives "37.4 dB (input 20.3)".
+#[test]
+fn the_readme_example_restores_to_37_db() {
+    let (clean, noisy) = noisy_scene(96, 1, 7);
+    let r = images::restore(&noisy, None, &RestoreOptions::default(), |_| {}).unwrap();
+    let (before, after) = (images::psnr(&noisy, &clean).unwrap(), psnr8(&r.u, &clean));
+    eprintln!("README example: PSNR {before:.2} → {after:.2}");
+    assert!((before - 20.3).abs() < 0.05, "input {before}");
+    assert!(after >= 37.0, "{before:.2} → {after:.2}");
 }

@@ -22,7 +22,8 @@ fn fraction<T>(xs: &[T], p: impl Fn(&T) -> bool) -> f64 {
     xs.iter().filter(|x| p(x)).count() as f64 / xs.len().max(1) as f64
 }
 
-/// Checks the feature criteria: surfels within 2 of an edge low, farther than 3 high.
+/// Checks the feature criteria of docs/phasefield.md: every surfel within 2 of an edge has
+/// v < ½, every surfel farther than 3 has v ≥ ½.
 fn check_features(
     f: &digital::Features,
     dist: impl Fn(&stokes_complex::Surfel) -> f64,
@@ -53,11 +54,11 @@ fn check_features(
         far.len()
     );
     assert!(
-        low >= 0.9,
+        low == 1.0,
         "{what}: only {low} of the surfels near an edge have low v"
     );
     assert!(
-        high >= 0.95,
+        high == 1.0,
         "{what}: only {high} of the surfels far from edges have high v"
     );
 }
@@ -76,9 +77,9 @@ fn features_on_a_voxel_cube() {
             .fold(f64::INFINITY, f64::min)
     };
     check_features(&f, dist, "cube");
-    // away from the edges the regularised normals stay within 6° of the side normals (the
-    // estimated ones are exact there: the ball does not reach the edge; u bleeds a little
-    // across the band of low v)
+    // away from the edges the regularised normals stay within 5° of the side normals, 3° on
+    // average (measured 4.71° and 2.62°; the estimated ones are exact there: the ball does
+    // not reach the edge; u bleeds a little across the band of low v)
     let far: Vec<(f64, f64)> = f
         .surface
         .surfels()
@@ -94,7 +95,7 @@ fn features_on_a_voxel_cube() {
     eprintln!(
         "cube normals far from edges: estimated {mean_g:.2}°, regularised {mean_u:.2}° (max {max_u:.2}°)"
     );
-    assert!(mean_g < 1e-9 && mean_u < 4.0 && max_u < 6.0);
+    assert!(mean_g < 1e-9 && mean_u < 3.0 && max_u < 5.0);
 }
 
 #[test]
@@ -134,7 +135,10 @@ fn integral_invariant_normals_of_a_ball() {
         err / k,
         trivial / k
     );
-    assert!(err / k < 6.0 && err / k < trivial / k / 3.0);
+    // docs/phasefield.md: mean error 3.4° against 45° for the raw surfel normals (measured
+    // 3.43° and 45.04°)
+    assert!(err / k < 3.6, "mean error {}°", err / k);
+    assert!(trivial / k > 44.0, "raw surfel normals {}°", trivial / k);
     assert!(matches!(
         integral_invariant_normals(&vol, &s, 0.5),
         Err(PhaseFieldError::InvalidParameter { name: "radius", .. })
@@ -240,32 +244,35 @@ fn denoise_cube(sigma: f64, seed: u64) -> (f64, f64, f64, f64) {
 
 #[test]
 fn mesh_denoising_of_a_noisy_cube() {
-    // σ = 2% of the side (about a quarter of the mean edge length): the normal error drops
-    // more than threefold (≈ 26° → 1.5°) for every seed, and every dihedral angle at the true
-    // edges is within 10° of 90° for at least 4 seeds of 5 (with seed 4 the crease near one
-    // corner runs along the next row of mesh edges; see the report)
+    // σ = 2% of the side (about a quarter of the mean edge length), docs/phasefield.md: the
+    // mean normal error drops from 25–27.4° to 0.95–1.73° (measured, seeds 1 to 5: 26.59 →
+    // 1.32, 25.21 → 0.95, 25.98 → 1.47, 27.40 → 1.73, 25.68 → 1.69), and every dihedral
+    // angle at the true edges is within 2° of 90° for 4 seeds of 5 (worst 0.90°, 1.04°,
+    // 0.80°, —, 1.81°; with seed 4 the crease near one corner runs along the next row of
+    // mesh edges, 88.6° off)
     let mut good = 0;
     for seed in 1..=5 {
         let (before, after, worst, low) = denoise_cube(0.02, seed);
-        assert!(after * 3.0 <= before, "seed {seed}: {before} → {after}");
-        assert!(low > 0.9);
-        if worst <= 10.0 {
+        assert!(before > 25.0, "seed {seed}: the noise gives {before}°");
+        assert!(after <= 1.8, "seed {seed}: {before} → {after}");
+        assert!(low >= 0.99, "seed {seed}: v low on {low} of the true edges");
+        if worst <= 2.0 {
             good += 1;
         }
     }
     assert!(
         good >= 4,
-        "only {good} of 5 runs keep every true edge at 90° ± 10°"
+        "only {good} of 5 runs keep every true edge at 90° ± 2°"
     );
-    // σ = 0.5% and 1%: every dihedral angle at a true edge within 10° of 90°
+    // σ = 0.5% and 1% (measured: 6.16° → 0.15°, worst dihedral 0.52°; 12.03° → 0.24°, 0.74°)
     for (sigma, seed) in [(0.005, 1), (0.01, 2)] {
         let (before, after, worst, low) = denoise_cube(sigma, seed);
-        assert!(after * 3.0 <= before, "σ = {sigma}: {before} → {after}");
+        assert!(after <= 0.3, "σ = {sigma}: {before} → {after}");
         assert!(
-            worst <= 10.0,
+            worst <= 1.0,
             "σ = {sigma}: a dihedral angle at a true edge is {worst}° off 90°"
         );
-        assert!(low > 0.9);
+        assert!(low >= 0.99, "σ = {sigma}: v low on {low} of the true edges");
     }
 }
 
@@ -347,8 +354,9 @@ fn mesh_inpainting_restores_a_sharp_edge() {
         "inpainting: worst normal error plain {wp:.2}°, AT {wa:.2}° ({} rounds)",
         r.iterations
     );
-    assert!(wa < 3.0, "AT inpainting leaves a normal {wa}° off");
-    assert!(wp > 10.0, "plain filling should round the edge off ({wp}°)");
+    // docs/phasefield.md: 0.52° against 50.9° for plain hole filling
+    assert!(wa < 0.6, "AT inpainting leaves a normal {wa}° off");
+    assert!(wp > 50.0, "plain filling should round the edge off ({wp}°)");
     // the known vertices did not move
     for (i, k) in on_known.iter().enumerate() {
         if *k {
