@@ -26,8 +26,19 @@
 //! among the φ = ω + √−1⋆ω (ω real harmonic) by solving ∫_{aⱼ} ω = δᵢⱼ, ∫_{aⱼ} ⋆ω = 0
 //! (2g real equations); the **period matrix** is τᵢⱼ = ∫_{bⱼ} ζᵢ, i.e. τ = A⁻¹B for the
 //! a- and b-period matrices of any basis of holomorphic forms. By the Riemann bilinear
-//! relations τ is symmetric with positive definite imaginary part; discretely both hold up to
-//! the discretisation error. With the orientation conventions of stokes (⋆ rotates a
+//! relations τ is symmetric with positive definite imaginary part. Discretely:
+//!
+//! - Im τ is symmetric **by construction**, to rounding, on any mesh: with ζᵢ = ω(xᵢ) +
+//!   √−1 ⋆ω(xᵢ) and the wedge exact on closed cochains, Im(τⱼᵢ − τᵢⱼ) = ∫ ω(xᵢ) ∧ ⋆ω(xⱼ) −
+//!   ∫ ω(xⱼ) ∧ ⋆ω(xᵢ) = xᵢᵀ (S − Sᵀ) xⱼ, and S = WΛᵀ is the symmetric wedge-star matrix.
+//!   No test can fail on it; [`PeriodMatrix::symmetry_error`] therefore measures Re τ.
+//! - Re τ is symmetric only up to the discretisation error: Re(τⱼᵢ − τᵢⱼ) =
+//!   xᵢᵀ (W − ΛWΛᵀ) xⱼ vanishes when Λ² = −I, which holds only up to the error of ⋆₁ (on
+//!   a symmetric mesh, such as the generated genus-g surfaces, it can vanish by symmetry).
+//! - Im τ is positive definite (an inequality, not a construction), tested on refined and
+//!   irregular meshes.
+//!
+//! With the orientation conventions of stokes (⋆ rotates a
 //! tangent vector by +90° with respect to the face orientation, aᵢ·bᵢ = +1 as in
 //! [`intersection_matrix`](crate::intersection_matrix)), Im τ comes out positive definite.
 
@@ -196,7 +207,9 @@ pub struct PeriodMatrix {
 }
 
 impl PeriodMatrix {
-    /// max |τᵢⱼ − τⱼᵢ| (0 for the smooth period matrix).
+    /// max |τᵢⱼ − τⱼᵢ| (0 for the smooth period matrix). Im τ is symmetric by construction
+    /// (see the [module documentation](self)), so this is the asymmetry of Re τ: a
+    /// discretisation error, not a rounding error.
     pub fn symmetry_error(&self) -> f64 {
         let g = self.re.len();
         let mut e = 0.0f64;

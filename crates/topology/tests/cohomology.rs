@@ -191,11 +191,16 @@ fn surfaces_with_boundary_and_bad_input() {
 /// τ on the genus-2 surface at one resolution: (symmetry error, double-conjugation error,
 /// smallest eigenvalue of Im τ, τ).
 fn genus_two_periods(resolution: usize, barycentric: bool) -> (f64, f64, f64, PeriodMatrix) {
-    let s = generators::genus_surface(2, resolution).unwrap();
+    periods_of(&generators::genus_surface(2, resolution).unwrap(), barycentric)
+}
+
+/// τ of a closed surface: (symmetry error, double-conjugation error, smallest eigenvalue of
+/// Im τ, τ).
+fn periods_of(s: &Embedded<SurfaceMesh>, barycentric: bool) -> (f64, f64, f64, PeriodMatrix) {
     let calc = if barycentric {
-        Calculus::<_, Dim2>::with_dual(&s, Barycentric).unwrap()
+        Calculus::<_, Dim2>::with_dual(s, Barycentric).unwrap()
     } else {
-        Calculus::<_, Dim2>::new(&s).unwrap()
+        Calculus::<_, Dim2>::new(s).unwrap()
     };
     let (b, h) = harmonic_basis_from_cohomology(&calc, s.complex()).unwrap();
     let holo = holomorphic_basis(&calc, &h.forms).unwrap();
@@ -210,34 +215,70 @@ fn genus_two_periods(resolution: usize, barycentric: bool) -> (f64, f64, f64, Pe
     )
 }
 
-/// On the genus-2 surface at resolutions 1, 2, 4 (circumcentric dual): τ is symmetric (to
-/// rounding: the construction S = WΛᵀ makes it so), Im τ is positive definite, and the
-/// discretisation errors shrink under refinement — measured: max|Λ² + I| = 0.266, 0.087,
-/// 0.028 (ratios 3.06, 3.07: rate ≈ 1.6 in the mesh size), and Im τ₁₁ = 1.687, 1.562,
-/// 1.518 (successive differences shrinking by 2.9: rate ≈ 1.5).
+/// On the genus-2 surface at resolutions 1, 2, 4 (circumcentric dual): Im τ is positive
+/// definite and the discretisation errors shrink under refinement — measured:
+/// max|Λ² + I| = 0.266, 0.087, 0.028 (ratios 3.06, 3.07: rate ≈ 1.6 in the mesh size, as
+/// docs/topology.md states), and Im τ₁₁ = 1.687, 1.562, 1.518 (successive differences
+/// shrinking by 2.9: rate ≈ 1.5); smallest eigenvalue of Im τ 1.35, 1.27, 1.25.
+///
+/// The symmetry error is that of Re τ alone: Im τ is symmetric by construction (S = WΛᵀ is
+/// the symmetric wedge-star matrix, and Im(τᵢⱼ − τⱼᵢ) is S's antisymmetric part), Re τ only up
+/// to discretisation error in general (see `period_matrix_of_an_irregular_surface`). On this
+/// generated surface the symmetry swapping its handles makes Re τ symmetric to rounding.
 #[test]
 fn period_matrix_of_genus_two_converges() {
     let mut conj = Vec::new();
     let mut im11 = Vec::new();
     for r in [1, 2, 4] {
         let (s, c, lo, tau) = genus_two_periods(r, false);
-        assert!(s < 1e-10, "τ symmetric: {s:e}");
-        assert!(lo > 0.5, "Im τ positive definite: smallest eigenvalue {lo}");
+        assert!(s < 1e-12, "Re τ symmetric: {s:e}");
+        assert!(lo > 1.2, "Im τ positive definite: smallest eigenvalue {lo}");
         conj.push(c);
         im11.push(tau.im[0][0]);
     }
-    // rate > 1.3 for ⋆⋆ = −1 (2^1.3 ≈ 2.46)
+    // rate ≥ 1.54 for ⋆⋆ = −1 (2^1.54 ≈ 2.9)
     assert!(
-        conj[0] / conj[1] > 2.46 && conj[1] / conj[2] > 2.46,
+        conj[0] / conj[1] > 2.9 && conj[1] / conj[2] > 2.9,
         "{conj:?}"
     );
-    assert!(conj[2] < 0.05);
-    // Im τ converges: successive differences shrink at least twofold
+    assert!(conj[2] < 0.03, "{conj:?}");
+    // Im τ converges: successive differences shrink by at least 2.8 (rate ≥ 1.49)
     let (d1, d2) = ((im11[1] - im11[0]).abs(), (im11[2] - im11[1]).abs());
-    assert!(d2 < 0.5 * d1, "{im11:?}");
-    // the barycentric dual gives the same kind of matrix
+    assert!(d2 * 2.8 < d1, "{im11:?}");
+    // the barycentric dual gives the same kind of matrix (measured: Im τ's smallest
+    // eigenvalue 1.21)
     let (s, _, lo, _) = genus_two_periods(2, true);
-    assert!(s < 1e-10 && lo > 0.5);
+    assert!(s < 1e-12 && lo > 1.1, "{s:e} {lo}");
+}
+
+/// On a genus-2 surface with its symmetry broken (stretched and jittered vertices), Re τ is
+/// symmetric only up to discretisation error — measured max |Re τ₁₂ − Re τ₂₁| = 4.1·10⁻⁴
+/// (circumcentric; double-conjugation error 0.10) and 8.9·10⁻⁵ (barycentric; 0.042) — while
+/// Im τ stays symmetric to rounding, by construction.
+#[test]
+fn period_matrix_of_an_irregular_surface() {
+    let s = generators::genus_surface(2, 2).unwrap();
+    let mut state = 12345u64;
+    let mut jitter = || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        0.05 * (((state >> 11) as f64 / (1u64 << 53) as f64) - 0.5)
+    };
+    let p: Vec<[f64; 3]> = s
+        .positions()
+        .iter()
+        .map(|q| [1.3 * q[0] + jitter(), q[1] + jitter(), 0.8 * q[2] + jitter()])
+        .collect();
+    let s = Embedded::new(s.complex().clone(), p).unwrap();
+    for (barycentric, re_bound, conj_bound) in [(false, 1e-3, 0.12), (true, 2e-4, 0.05)] {
+        let (_, c, lo, tau) = periods_of(&s, barycentric);
+        let re = (tau.re[0][1] - tau.re[1][0]).abs();
+        let im = (tau.im[0][1] - tau.im[1][0]).abs();
+        assert!(re > 1e-6 && re < re_bound, "Re τ asymmetry {re:e}");
+        assert!(im < 1e-13, "Im τ asymmetry {im:e}");
+        assert!(c < conj_bound && lo > 1.0, "{c} {lo}");
+    }
 }
 
 #[test]
@@ -273,3 +314,4 @@ fn canonical_basis_is_symplectic() {
         Err(TopologyError::SingularMatrix { .. })
     ));
 }
+
