@@ -151,13 +151,13 @@ fn poisson_unit_square_dirichlet_converges_at_second_order() {
         errs.push(weighted_l2(&m, &e));
     }
     let rate = report("Poisson, unit square, Dirichlet (L² error)", &hs, &errs);
-    // ‖u‖ = 1/2 on the unit square
+    // ‖u‖ = 1/2 on the unit square; docs/dec.md: 6.5e-3 → 1.0e-4, rate 2.01
     assert!(
-        errs[errs.len() - 1] < 1e-3,
+        errs[errs.len() - 1] < 1.05e-4,
         "finest error {:e}",
         errs[errs.len() - 1]
     );
-    assert!(rate >= 1.8, "rate {rate} < 1.8");
+    assert!(rate >= 1.95, "rate {rate} < 1.95");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -201,12 +201,13 @@ fn poisson_unit_disk_dirichlet_converges_at_second_order() {
         errs.push(weighted_l2(&m, &e));
     }
     let rate = report("Poisson, unit disk, Dirichlet (L² error)", &hs, &errs);
+    // docs/dec.md: 2.0e-2 → 3.1e-4, rate 1.96
     assert!(
-        errs[errs.len() - 1] < 1e-2,
+        errs[errs.len() - 1] < 3.2e-4,
         "finest error {:e}",
         errs[errs.len() - 1]
     );
-    assert!(rate >= 1.7, "rate {rate} < 1.7");
+    assert!(rate >= 1.9, "rate {rate} < 1.9");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -294,13 +295,13 @@ fn poisson_sphere_closed_surface_converges_at_second_order() {
     }
     let (hs, errs) = sphere_poisson_errors(2..=5, |p| p[2], |p| 2.0 * p[2]);
     let rate = report("Poisson, unit sphere, u = z (L² error)", &hs, &errs);
-    // ‖z‖ = sqrt(4π/3) ≈ 2.05
+    // ‖z‖ = sqrt(4π/3) ≈ 2.05; docs/dec.md: 8.9e-4 → 1.2e-5, rate 2.08
     assert!(
-        errs[errs.len() - 1] < 1e-4,
+        errs[errs.len() - 1] < 1.25e-5,
         "finest error {:e}",
         errs[errs.len() - 1]
     );
-    assert!(rate >= 1.8, "rate {rate} < 1.8");
+    assert!(rate >= 2.0, "rate {rate} < 2.0");
 }
 
 /// u = xy, a degree-2 spherical harmonic (Δ_S xy = −6xy, f = 6xy), which no symmetry makes
@@ -309,13 +310,13 @@ fn poisson_sphere_closed_surface_converges_at_second_order() {
 fn poisson_sphere_degree_two_harmonic_converges_at_second_order() {
     let (hs, errs) = sphere_poisson_errors(1..=4, |p| p[0] * p[1], |p| 6.0 * p[0] * p[1]);
     let rate = report("Poisson, unit sphere, u = xy (L² error)", &hs, &errs);
-    // ‖xy‖ = sqrt(4π/15) ≈ 0.915
+    // ‖xy‖ = sqrt(4π/15) ≈ 0.915; measured 8.3e-2 → 1.32e-3, rate 2.03
     assert!(
-        errs[errs.len() - 1] < 1e-2,
+        errs[errs.len() - 1] < 1.4e-3,
         "finest error {:e}",
         errs[errs.len() - 1]
     );
-    assert!(rate >= 1.8, "rate {rate} < 1.8");
+    assert!(rate >= 1.95, "rate {rate} < 1.95");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -397,7 +398,18 @@ fn laplace_beltrami_spectrum_on_icospheres_approaches_l_times_l_plus_one() {
             e2[i],
             e3[i]
         );
-        assert!(e3[i] < 0.03, "λ{i}: relative error {:e} at level 3", e3[i]);
+        // docs/dec.md: 1.999999 (×3), 5.966 (×5), 11.80–11.85 (×7) at level 3 (measured
+        // relative errors 4.1e-7, 5.7e-3, 1.2e-2–1.6e-2)
+        let bound = match i {
+            1..=3 => 1e-6,
+            4..=8 => 6e-3,
+            _ => 1.7e-2,
+        };
+        assert!(
+            e3[i] < bound,
+            "λ{i}: relative error {:e} at level 3",
+            e3[i]
+        );
     }
     // multiplicities 1, 3, 5, 7: tight clusters separated by wide gaps
     for (level, sp) in [(2, &spectra[0]), (3, &spectra[1])] {
@@ -602,5 +614,11 @@ fn poisson_unit_cube_tetrahedra_converges_at_second_order() {
         &hs,
         &errs,
     );
-    assert!(rate >= 1.7, "rate {rate} < 1.7");
+    // docs/dec.md: 8.3e-2 → 4.6e-3, rate 2.15
+    assert!(
+        errs[errs.len() - 1] < 4.8e-3,
+        "finest error {:e}",
+        errs[errs.len() - 1]
+    );
+    assert!(rate >= 2.05, "rate {rate} < 2.05");
 }

@@ -1,6 +1,7 @@
 //! Interior product and Lie derivative: exact cases (constant forms, the sign of i_X on
-//! 2-forms), L_X f = i_X d f computed two ways, Cartan's formula commuting with d, and first
-//! order (or better) convergence of L_X α to the smooth Lie derivative on refined grids.
+//! 2-forms), L_X f = i_X d f computed two ways, Cartan's formula commuting with d, and second
+//! order convergence of L_X α to the smooth Lie derivative on refined grids away from the
+//! boundary.
 
 use stokes_complex::{CellComplex, Embedded, Embedding, SurfaceMesh, generators};
 use stokes_dec::*;
@@ -219,8 +220,10 @@ fn lie_derivative_converges() {
     let interior = fit(&|e| e.0);
     let all = fit(&|e| e.1);
     println!("errors {errs:?}; fitted rate interior {interior:.2}, all edges {all:.2}");
-    assert!(interior >= 0.8, "rate {interior} (errors {errs:?})");
+    // docs/dec.md: rate 2.0 away from the boundary (measured 2.00; relative error 5.5e-3 →
+    // 8.7e-5 from n = 8 to 64), 0.5 over all edges (measured 0.50)
+    assert!(interior >= 1.9, "rate {interior} (errors {errs:?})");
     // the boundary layer (one-sided vertex stars) limits the rate over all edges to ½
-    assert!(all >= 0.4, "rate over all edges {all} (errors {errs:?})");
-    assert!(errs[3].0 < 0.05, "{errs:?}");
+    assert!(all >= 0.45, "rate over all edges {all} (errors {errs:?})");
+    assert!(errs[3].0 < 1e-4, "{errs:?}");
 }
