@@ -53,7 +53,9 @@ fn segmentation_of_k_flat_regions_finds_k_regions() {
             );
             assert_eq!(seg.sizes.iter().sum::<usize>(), n * n);
             let a = agreement(&seg, &truth, 5);
-            assert!(a > 0.97, "{channels} channels, {variant}: agreement {a}");
+            eprintln!("{channels} channels, {variant}: agreement {a:.4}");
+            // measured 0.9987, 0.9996 (grey u2v0, u0v1), 0.9975, 0.9997 (colour)
+            assert!(a > 0.995, "{channels} channels, {variant}: agreement {a}");
         }
     }
     // three vertical bands: three regions
@@ -73,7 +75,9 @@ fn segmentation_of_k_flat_regions_finds_k_regions() {
     let seg = restore_and_segment(&noisy, Variant::U2V0);
     assert_eq!(seg.regions, 3, "{:?}", seg.sizes);
     let truth: Vec<usize> = (0..w * h).map(|p| band(p % w)).collect();
-    assert!(agreement(&seg, &truth, 3) > 0.97);
+    let a = agreement(&seg, &truth, 3);
+    eprintln!("three bands: agreement {a:.4}");
+    assert!(a > 0.999, "three bands: agreement {a}");
     // the label image has distinct colours for the regions
     let img = segment::label_image(&seg.labels, w, h).unwrap();
     assert_eq!(img.channels(), 3);
