@@ -3,14 +3,53 @@
 //! α = 0.1): issue 8's targets are under 5 s on one core, colour under 1.5× grey. The input
 //! is the synthetic scene of `synthetic::shapes` with Gaussian noise σ = 0.1.
 //!
-//! `cargo bench -p stokes-phasefield --bench at` (set `AT_BENCH_SOLVERS=1` to also time the
-//! direct and the Cholesky-preconditioned strategies, which take tens of seconds each).
+//! `cargo bench -p stokes-phasefield --bench at`. Set `AT_BENCH_SOLVERS=1` to also time, on
+//! the grey image, the other strategies of the solver table of docs/phasefield.md — `Direct`
+//! (`at_512/grey_direct`), CG preconditioned by the last Cholesky factor
+//! (`at_512/grey_cholesky_pcg`), CG with Jacobi (`at_512/grey_cg_jacobi`) — and the u0v1
+//! layout with the default solver (`at_512/grey_u0v1`); they take from 5 to 40 s a run.
+//!
+//! Before each timing one untimed run prints the PSNR before and after, the alternations, the
+//! CG iterations and Cholesky factorisations of the u- and v-systems and the time of each:
+//! the quality and counter figures of the table.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use std::time::Duration;
+use stokes_complex::Image;
 use stokes_phasefield::images::{self, RestoreOptions};
-use stokes_phasefield::{SolverStrategy, synthetic};
+use stokes_phasefield::{Preconditioner, SolverStrategy, Variant, synthetic};
+
+/// Restores `noisy` once and prints what the run did.
+fn report(name: &str, noisy: &Image, clean: &Image, options: &RestoreOptions) {
+    let r = images::restore(noisy, None, options, |_| {}).unwrap();
+    let p0 = images::psnr(noisy, clean).unwrap();
+    let p1 = images::psnr(&images::quantize(&r.u, 8).unwrap(), clean).unwrap();
+    let (u, v) = (&r.report.u_stats, &r.report.v_stats);
+    let iterations = u.cg_iterations + v.cg_iterations;
+    let factorizations = u.factorizations + v.factorizations;
+    let per = |seconds: f64, count: usize| {
+        if count == 0 {
+            "—".to_string()
+        } else {
+            format!("{:.2} ms", 1e3 * seconds / count as f64)
+        }
+    };
+    eprintln!(
+        "{name}: PSNR {p0:.2} → {p1:.2} dB, {} alternations, CG iterations u {} v {} ({} each), \
+         Cholesky factorisations u {} v {} ({} each), {:.2} s factorising (complete or \
+         incomplete), {:.2} s total (untimed run)",
+        r.report.iterations,
+        u.cg_iterations,
+        v.cg_iterations,
+        per(u.solve_seconds + v.solve_seconds, iterations),
+        u.factorizations,
+        v.factorizations,
+        per(u.factor_seconds + v.factor_seconds, factorizations),
+        u.factor_seconds + v.factor_seconds,
+        r.report.seconds
+    );
+}
 
 fn restore(c: &mut Criterion) {
     let n = 512;
@@ -21,14 +60,7 @@ fn restore(c: &mut Criterion) {
         let clean = synthetic::shapes(n, n, channels);
         let noisy = images::quantize(&synthetic::gaussian_noise(&clean, 0.1, 2024), 8).unwrap();
         let options = RestoreOptions::default();
-        // one run outside the timing, to report the quality and the counters
-        let r = images::restore(&noisy, None, &options, |_| {}).unwrap();
-        let p0 = images::psnr(&noisy, &clean).unwrap();
-        let p1 = images::psnr(&images::quantize(&r.u, 8).unwrap(), &clean).unwrap();
-        eprintln!(
-            "{name}: PSNR {p0:.2} → {p1:.2} dB, {} alternations, CG iterations u {} v {}",
-            r.report.iterations, r.report.u_stats.cg_iterations, r.report.v_stats.cg_iterations
-        );
+        report(name, &noisy, &clean, &options);
         g.bench_function(name, |b| {
             b.iter(|| images::restore(black_box(&noisy), None, &options, |_| {}).unwrap())
         });
@@ -36,21 +68,37 @@ fn restore(c: &mut Criterion) {
     if std::env::var_os("AT_BENCH_SOLVERS").is_some() {
         let clean = synthetic::shapes(n, n, 1);
         let noisy = images::quantize(&synthetic::gaussian_noise(&clean, 0.1, 2024), 8).unwrap();
-        for (name, solver) in [
-            ("grey_direct", SolverStrategy::Direct),
+        let with_solver = |solver| RestoreOptions {
+            solver,
+            ..RestoreOptions::default()
+        };
+        for (name, options) in [
+            ("grey_direct", with_solver(SolverStrategy::Direct)),
             (
                 "grey_cholesky_pcg",
-                SolverStrategy::Pcg {
+                with_solver(SolverStrategy::Pcg {
                     rtol: 1e-6,
                     refactor_after: 12,
                     max_iterations: 40,
+                }),
+            ),
+            (
+                "grey_cg_jacobi",
+                with_solver(SolverStrategy::Cg {
+                    rtol: 1e-6,
+                    max_iterations: 5000,
+                    preconditioner: Preconditioner::Jacobi,
+                }),
+            ),
+            (
+                "grey_u0v1",
+                RestoreOptions {
+                    variant: Variant::U0V1,
+                    ..RestoreOptions::default()
                 },
             ),
         ] {
-            let options = RestoreOptions {
-                solver,
-                ..RestoreOptions::default()
-            };
+            report(name, &noisy, &clean, &options);
             g.bench_function(name, |b| {
                 b.iter(|| images::restore(black_box(&noisy), None, &options, |_| {}).unwrap())
             });
