@@ -106,16 +106,17 @@ fn bench_system(c: &mut Criterion, name: &str, a: &SparseColMat<usize, f64>) {
     g.finish();
 }
 
-/// AMD against nested dissection ([`Ordering::NestedDissection`]), end to end (ordering,
-/// symbolic, numeric, solve), with nnz(L) of each.
+/// AMD against nested dissection ([`Ordering::NestedDissection`]): end to end (ordering,
+/// symbolic, numeric, solve) and the numeric refactorisation alone, with nnz(L) of each.
 fn bench_orderings(c: &mut Criterion, name: &str, a: &SparseColMat<usize, f64>) {
     let b: Vec<f64> = (0..a.nrows())
         .map(|i| ((i * 7919) % 1000) as f64 / 1000.0)
         .collect();
+    let vals = a.val().to_vec();
     let mut g = c.benchmark_group(format!("{name}_ordering"));
     g.sample_size(10);
     for (label, ord) in [("amd", Ordering::Amd), ("nd", Ordering::NestedDissection)] {
-        let s = SpdSolver::with_ordering(a, Factorization::Llt, ord).expect("factor");
+        let mut s = SpdSolver::with_ordering(a, Factorization::Llt, ord).expect("factor");
         eprintln!("{name} {label}: nnz(L) = {}", s.factor_len());
         g.bench_function(format!("{label}: analyse + factor + solve"), |bench| {
             bench.iter(|| {
@@ -123,6 +124,9 @@ fn bench_orderings(c: &mut Criterion, name: &str, a: &SparseColMat<usize, f64>) 
                     .expect("factor");
                 s.solve(&b).expect("solve")
             })
+        });
+        g.bench_function(format!("{label}: numeric refactor"), |bench| {
+            bench.iter(|| s.refactor_values(black_box(&vals)).expect("refactor"))
         });
     }
     g.bench_function("nd ordering alone", |bench| {

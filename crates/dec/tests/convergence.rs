@@ -405,11 +405,7 @@ fn laplace_beltrami_spectrum_on_icospheres_approaches_l_times_l_plus_one() {
             4..=8 => 6e-3,
             _ => 1.7e-2,
         };
-        assert!(
-            e3[i] < bound,
-            "λ{i}: relative error {:e} at level 3",
-            e3[i]
-        );
+        assert!(e3[i] < bound, "λ{i}: relative error {:e} at level 3", e3[i]);
     }
     // multiplicities 1, 3, 5, 7: tight clusters separated by wide gaps
     for (level, sp) in [(2, &spectra[0]), (3, &spectra[1])] {

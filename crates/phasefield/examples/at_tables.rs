@@ -72,7 +72,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (colour_clean, colour) = synthetic::builtin();
     println!("| α | λ | grey gain / edge / flat / regions | colour gain / edge / flat / regions |");
     println!("|---|---|---|---|");
-    let show = |q: (f64, f64, f64, usize)| format!("{:+.1} / {:.2} / {:.2} / {}", q.0, q.1, q.2, q.3);
+    let show =
+        |q: (f64, f64, f64, usize)| format!("{:+.1} / {:.2} / {:.2} / {}", q.0, q.1, q.2, q.3);
     for (alpha, lambda, with_colour) in [
         (0.05, 0.01, false),
         (0.1, 0.01, true),

@@ -53,7 +53,10 @@ fn denoising_gains_17_db_and_v_marks_the_true_edges() {
     eprintln!("v < 0.5 on {low:.4} of the edge pixels, > 0.5 on {high:.4} of the flat ones");
     // measured 0.9989 and 1.0000
     assert!(low >= 0.995, "v < 0.5 on only {low:.4} of the edge pixels");
-    assert!(high >= 0.999, "v > 0.5 on only {high:.4} of the flat pixels");
+    assert!(
+        high >= 0.999,
+        "v > 0.5 on only {high:.4} of the flat pixels"
+    );
     // the image border is no discontinuity (natural boundary condition)
     let border: Vec<usize> = (0..n * n)
         .filter(|&p| {
@@ -194,7 +197,10 @@ fn both_layouts_improve_psnr() {
         let r = images::restore(&noisy, None, &options, |_| {}).unwrap();
         let after = psnr8(&r.u, &clean);
         eprintln!("64² grey, seed 9, {variant}: PSNR {before:.2} → {after:.2}");
-        assert!(after >= before + gain, "{variant}: {before:.2} → {after:.2}");
+        assert!(
+            after >= before + gain,
+            "{variant}: {before:.2} → {after:.2}"
+        );
     }
 }
 

@@ -4,21 +4,20 @@
 //! Measured: the whole pipeline — calculus, tree-cotree generators, slicing forms, one
 //! factorisation of the pinned cotangent Laplacian, 2g solves — and, on a smaller torus, the
 //! full Hodge decomposition of one random 1-form (two factorisations, eight solves with the
-//! refinement step).
+//! refinement step). `ExactSolver` orders the pinned Laplacian by nested dissection above
+//! 50k vertices, so the total cannot be timed with AMD; the group `harmonic_pinned_factor`
+//! times the factorisation that dominates it with either ordering
+//! (`cargo bench -p stokes-topology --bench harmonic -- harmonic_pinned_factor`).
 //!
-//! Measured on the shared 2-core machine under load (so pessimistic): basis from cohomology of
-//! the 1M-triangle torus 1.86 s median with the nested-dissection ordering that
-//! `ExactSolver` uses above 50k vertices (3.11 s with AMD); Hodge decomposition of one form on
-//! a 100k-triangle torus, setup included, 0.32 s. The breakdown group below still factors
-//! with AMD (through `DirichletSystem::new`) for comparison.
-//!
-//! A one-off stage breakdown is printed to stderr before the measurements (set
-//! `STOKES_BENCH_BREAKDOWN_ONLY=1` to print only that).
+//! A one-off stage breakdown is printed to stderr before the measurements, the pinned
+//! factorisation with both orderings included (set `STOKES_BENCH_BREAKDOWN_ONLY=1` to print
+//! only that).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use std::time::Instant;
 use stokes_complex::generators;
+use stokes_dec::solve::{DirichletSystem, Ordering};
 use stokes_dec::{Calculus, D1, Dim2, Primal};
 use stokes_topology::cohomology::cohomology_basis;
 use stokes_topology::harmonic::{
@@ -43,20 +42,31 @@ fn bench(c: &mut Criterion) {
         .to_faer()
         .expect("faer");
     let t_lap = t.elapsed().as_secs_f64();
-    let t = Instant::now();
-    let sys = stokes_dec::solve::DirichletSystem::new(&l, &[0]).expect("factor");
-    let t_fac = t.elapsed().as_secs_f64();
+    let mut t_fac = [0.0; 2];
+    for (k, ordering) in [Ordering::Amd, Ordering::NestedDissection]
+        .into_iter()
+        .enumerate()
+    {
+        let t = Instant::now();
+        let sys = DirichletSystem::with_ordering(&l, &[0], ordering).expect("factor");
+        t_fac[k] = t.elapsed().as_secs_f64();
+        drop(sys);
+    }
+    let sys = DirichletSystem::new(&l, &[0]).expect("factor");
     let rhs: Vec<f64> = (0..l.nrows())
         .map(|i| ((i * 7) % 13) as f64 - 6.0)
         .collect();
     let t = Instant::now();
-    let _ = sys.solve(&rhs, &[0.0]).expect("solve");
+    sys.solve(&rhs, &[0.0]).expect("solve");
     eprintln!("one bare solve {:.3} s", t.elapsed().as_secs_f64());
     drop(sys);
     let t = Instant::now();
     let _ = stokes_complex::CellComplex::connected_components(&torus);
     eprintln!(
-        "volumes {t_vol:.3} s, Calculus::laplacian (sparse product) {t_lap:.3} s, pinned factorisation {t_fac:.3} s, components {:.3} s",
+        "volumes {t_vol:.3} s, Calculus::laplacian (sparse product) {t_lap:.3} s, pinned factorisation \
+         (ordering, symbolic, numeric) AMD {:.3} s / nested dissection {:.3} s, components {:.3} s",
+        t_fac[0],
+        t_fac[1],
         t.elapsed().as_secs_f64()
     );
     let t = Instant::now();
@@ -88,6 +98,18 @@ fn bench(c: &mut Criterion) {
     if std::env::var_os("STOKES_BENCH_BREAKDOWN_ONLY").is_some() {
         return;
     }
+
+    let mut g = c.benchmark_group("harmonic_pinned_factor");
+    g.sample_size(10);
+    for (label, ordering) in [("amd", Ordering::Amd), ("nd", Ordering::NestedDissection)] {
+        g.bench_function(format!("torus 1M triangles: {label}"), |b| {
+            b.iter(|| {
+                DirichletSystem::with_ordering(black_box(&l), &[0], ordering).expect("factor")
+            })
+        });
+    }
+    g.finish();
+    drop(l);
 
     let mut g = c.benchmark_group("harmonic");
     g.sample_size(10);

@@ -191,7 +191,10 @@ fn surfaces_with_boundary_and_bad_input() {
 /// τ on the genus-2 surface at one resolution: (symmetry error, double-conjugation error,
 /// smallest eigenvalue of Im τ, τ).
 fn genus_two_periods(resolution: usize, barycentric: bool) -> (f64, f64, f64, PeriodMatrix) {
-    periods_of(&generators::genus_surface(2, resolution).unwrap(), barycentric)
+    periods_of(
+        &generators::genus_surface(2, resolution).unwrap(),
+        barycentric,
+    )
 }
 
 /// τ of a closed surface: (symmetry error, double-conjugation error, smallest eigenvalue of
@@ -268,7 +271,13 @@ fn period_matrix_of_an_irregular_surface() {
     let p: Vec<[f64; 3]> = s
         .positions()
         .iter()
-        .map(|q| [1.3 * q[0] + jitter(), q[1] + jitter(), 0.8 * q[2] + jitter()])
+        .map(|q| {
+            [
+                1.3 * q[0] + jitter(),
+                q[1] + jitter(),
+                0.8 * q[2] + jitter(),
+            ]
+        })
         .collect();
     let s = Embedded::new(s.complex().clone(), p).unwrap();
     for (barycentric, re_bound, conj_bound) in [(false, 1e-3, 0.12), (true, 2e-4, 0.05)] {
@@ -314,4 +323,3 @@ fn canonical_basis_is_symplectic() {
         Err(TopologyError::SingularMatrix { .. })
     ));
 }
-
