@@ -1556,9 +1556,17 @@ fn harmonic_bases_decompositions_and_periods() {
         "--json",
     ]);
     assert_eq!(v["count"], 2);
+    // τ of the torus of revolution R = 1, r = 0.4 is i·√(R² − r²)/r = 2.2913i up to a
+    // modular change of basis; its mirror symmetry makes Re τ an integer (measured
+    // −1 + 2.316i on 32 × 16 quads). A 1 × 1 τ is symmetric whatever the code does.
     let tau = &v["period_matrix"];
-    assert!(tau["im"][0][0].as_f64().unwrap() > 0.0);
-    assert!(tau["symmetry_error"].as_f64().unwrap() < 1e-10);
+    let (re, im) = (
+        tau["re"][0][0].as_f64().unwrap(),
+        tau["im"][0][0].as_f64().unwrap(),
+    );
+    assert!((re - re.round()).abs() < 1e-9, "Re τ = {re}");
+    let modulus = (1.0f64 - 0.16).sqrt() / 0.4;
+    assert!((im / modulus - 1.0).abs() < 0.02, "Im τ = {im}, smooth {modulus}");
     let m = io::read_mesh(&out).unwrap();
     assert_eq!(m.faces.len(), 1024);
     for name in ["h0_x", "h0_y", "h0_z", "h1_x", "h1_y", "h1_z"] {
