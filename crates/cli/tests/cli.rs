@@ -1566,7 +1566,10 @@ fn harmonic_bases_decompositions_and_periods() {
     );
     assert!((re - re.round()).abs() < 1e-9, "Re τ = {re}");
     let modulus = (1.0f64 - 0.16).sqrt() / 0.4;
-    assert!((im / modulus - 1.0).abs() < 0.02, "Im τ = {im}, smooth {modulus}");
+    assert!(
+        (im / modulus - 1.0).abs() < 0.02,
+        "Im τ = {im}, smooth {modulus}"
+    );
     let m = io::read_mesh(&out).unwrap();
     assert_eq!(m.faces.len(), 1024);
     for name in ["h0_x", "h0_y", "h0_z", "h1_x", "h1_y", "h1_z"] {

@@ -382,11 +382,23 @@ fn prescribed_indices_are_checked() {
     assert!(index::vertex_indices(&conn, &[0.0; 3], 4).is_err());
     assert!(index::vertex_indices(&conn, &vec![f64::NAN; m.num_faces()], 4).is_err());
     assert!(index::vertex_indices(&conn, &vec![0.0; m.num_faces()], 0).is_err());
-    let _ = DirectionField {
-        n: 4,
-        angles: vec![],
-    };
-    let _ = wrap_angle(0.0);
+}
+
+/// `wrap_angle` maps onto the principal interval (−π, π], both ends included as documented
+/// (−π ↦ π), and shifts by whole turns only.
+#[test]
+fn wrap_angle_is_the_principal_value() {
+    use std::f64::consts::PI;
+    assert_eq!(wrap_angle(0.0), 0.0);
+    assert_eq!(wrap_angle(PI), PI);
+    assert_eq!(wrap_angle(-PI), PI);
+    for x in [-7.0, -3.5, -1.0, 0.5, 2.0, 3.3, 4.0, 10.0, 100.0] {
+        let y = wrap_angle(x);
+        assert!(y > -PI && y <= PI, "{x} ↦ {y}");
+        let turns = (x - y) / (2.0 * PI);
+        assert!((turns - turns.round()).abs() < 1e-12, "{x} ↦ {y}");
+    }
+    assert!((wrap_angle(1.5 * PI) + 0.5 * PI).abs() < 1e-15);
 }
 
 use stokes_fields::crossfield;
