@@ -148,6 +148,11 @@ fn bad_files_fail_with_one_line() {
 
 #[test]
 fn convert_round_trips_and_never_leaves_half_files() {
+    // a folder of its own: the other tests of this file write into tmp() concurrently, and
+    // their files in flight would count as leftovers here
+    let own = tmp("convert");
+    std::fs::create_dir_all(&own).unwrap();
+    let tmp = |name: &str| own.join(name);
     let src = tmp("torus.obj");
     let m = io::MeshData::from_surface(&stokes_complex::generators::torus(1.0, 0.3, 7, 5).unwrap());
     io::write_mesh(&src, &m).unwrap();
