@@ -38,9 +38,10 @@
 //! classical Smith normal form computation of homology with transformation matrices
 //! (Munkres, *Elements of Algebraic Topology*, §11).
 
+use crate::chain_complex::{ChainComplex, Chains};
 use crate::snf::{ColOp, Column, Elimination, dense_snf_tracked, eliminate, normalise, sub_scaled};
 use crate::{Homology, TopologyError};
-use stokes_complex::{CellComplex, Incidence};
+use stokes_complex::CellComplex;
 
 /// A sparse integer chain: (cell, coefficient) pairs, increasing cell index, no zero
 /// coefficient. Cells are numbered as the complex numbers them (`CellComplex::boundary`).
@@ -128,42 +129,34 @@ impl HomologyBasis {
 pub fn homology_generators_all<C: CellComplex + ?Sized>(
     c: &C,
 ) -> Result<HomologyBasis, TopologyError> {
-    let generators = (0..=c.dim())
-        .map(|k| degree_generators(c, k))
-        .collect::<Result<_, _>>()?;
-    Ok(HomologyBasis { generators })
+    Ok(HomologyBasis {
+        generators: generators_of(&Chains(c))?,
+    })
 }
 
-/// The columns of an incidence matrix as sorted sparse integer columns.
-fn columns(b: &Incidence) -> Option<Vec<Column>> {
-    (0..b.ncols())
-        .map(|j| normalise(b.column(j).map(|(r, s)| (r as u32, s as i64)).collect()))
-        .collect()
+/// The generators of every degree 0..=top of a chain complex of free Z-modules (the
+/// homology and the cohomology of a cell complex alike).
+pub(crate) fn generators_of<X: ChainComplex>(
+    x: &X,
+) -> Result<Vec<Vec<HomologyGenerator>>, TopologyError> {
+    (0..=x.top()).map(|k| degree_generators(x, k)).collect()
 }
 
 /// The generators of degree k.
-fn degree_generators<C: CellComplex + ?Sized>(
-    c: &C,
+fn degree_generators<X: ChainComplex>(
+    x: &X,
     k: usize,
 ) -> Result<Vec<HomologyGenerator>, TopologyError> {
-    let nk = c.num_cells(k);
+    let nk = x.rank(k);
     if nk == 0 {
         return Ok(Vec::new());
     }
-    let over_b = || TopologyError::Overflow { degree: k + 1 };
+    let over_b = || x.overflow(k + 1);
     // 1. the cokernel of ∂ₖ₊₁: free generators of Q, and the torsion generators
     let mut free_q: Vec<SparseChain> = Vec::new();
     let mut torsion: Vec<HomologyGenerator> = Vec::new();
-    if k < c.dim() && c.num_cells(k + 1) > 0 {
-        let b = c.boundary(k + 1)?;
-        if b.nrows() != nk {
-            return Err(TopologyError::LengthMismatch {
-                what: "rows of the boundary operator ∂ₖ₊₁ (one per k-cell)",
-                expected: nk,
-                got: b.nrows(),
-            });
-        }
-        let cols = columns(b).ok_or_else(over_b)?;
+    if k < x.top() && x.rank(k + 1) > 0 {
+        let cols = x.differential(k + 1)?;
         let e = eliminate::<true>(nk, cols).ok_or_else(over_b)?;
         let (row_ids, dense) = e.dense_block();
         let mut in_block = vec![false; nk];
@@ -210,18 +203,11 @@ fn degree_generators<C: CellComplex + ?Sized>(
         free_q.extend((0..nk).map(|r| vec![(r, 1)]));
     }
     // 2. the kernel of ∂ₖ on the free part of Q
-    let free = if k == 0 || c.num_cells(k - 1) == 0 {
+    let free = if k == 0 || x.rank(k - 1) == 0 {
         free_q
     } else {
-        let a = c.boundary(k)?;
-        if a.ncols() != nk {
-            return Err(TopologyError::LengthMismatch {
-                what: "columns of the boundary operator ∂ₖ (one per k-cell)",
-                expected: nk,
-                got: a.ncols(),
-            });
-        }
-        free_cycles(a, &free_q, k)?
+        let a = x.differential(k)?;
+        free_cycles(&a, x.rank(k - 1), &free_q).ok_or_else(|| x.overflow(k))?
     };
     let mut out: Vec<HomologyGenerator> = free
         .into_iter()
@@ -235,29 +221,23 @@ fn degree_generators<C: CellComplex + ?Sized>(
     Ok(out)
 }
 
-/// A ℤ-basis of {Σ wⱼ gⱼ : ∂(Σ wⱼ gⱼ) = 0} as chains, for the chains `g` and the boundary
-/// operator `a`.
-fn free_cycles(
-    a: &Incidence,
-    g: &[SparseChain],
-    k: usize,
-) -> Result<Vec<SparseChain>, TopologyError> {
-    let over = || TopologyError::Overflow { degree: k };
+/// A ℤ-basis of {Σ wⱼ gⱼ : ∂(Σ wⱼ gⱼ) = 0} as chains, for the chains `g` and the
+/// differential `a` (sparse columns, `nrows` rows). `None` on `i64` overflow.
+fn free_cycles(a: &[Column], nrows: usize, g: &[SparseChain]) -> Option<Vec<SparseChain>> {
     // N: column j = ∂ gⱼ
     let ncols: Vec<Column> = g
         .iter()
         .map(|chain| {
             let mut col: Column = Vec::new();
             for &(cell, x) in chain {
-                for (r, s) in a.column(cell) {
-                    col.push((r as u32, x.checked_mul(s as i64)?));
+                for &(r, s) in &a[cell] {
+                    col.push((r, x.checked_mul(s)?));
                 }
             }
             normalise(col)
         })
-        .collect::<Option<_>>()
-        .ok_or_else(over)?;
-    let e: Elimination = eliminate::<true>(a.nrows(), ncols).ok_or_else(over)?;
+        .collect::<Option<_>>()?;
+    let e: Elimination = eliminate::<true>(nrows, ncols)?;
     // the kernel of N·V': the columns that ended empty, and the kernel of the dense block
     let mut kernel: Vec<SparseChain> = (0..e.cols.len())
         .filter(|&j| !e.pivot_col[j] && e.cols[j].is_empty())
@@ -265,7 +245,7 @@ fn free_cycles(
         .collect();
     if !e.rest.is_empty() {
         let (_, dense) = e.dense_block();
-        let s = dense_snf_tracked(&dense).ok_or_else(over)?;
+        let s = dense_snf_tracked(&dense)?;
         for i in s.diag.len()..e.rest.len() {
             kernel.push(
                 s.q[i]
@@ -275,7 +255,7 @@ fn free_cycles(
             );
         }
     }
-    let coeffs = apply_ops(e.cols.len(), &e.ops, kernel).ok_or_else(over)?;
+    let coeffs = apply_ops(e.cols.len(), &e.ops, kernel)?;
     coeffs
         .into_iter()
         .map(|w| {
@@ -288,7 +268,6 @@ fn free_cycles(
             normalise(chain)
         })
         .collect::<Option<_>>()
-        .ok_or_else(over)
 }
 
 /// V·w for each w in `ws`, with V = E₁·E₂·…·E_T the product of the recorded column

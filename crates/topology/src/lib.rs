@@ -43,6 +43,7 @@
 
 #![warn(missing_docs)]
 
+mod chain_complex;
 pub mod chains;
 pub mod cohomology;
 pub mod cut;
@@ -50,9 +51,11 @@ pub mod cycles;
 pub mod harmonic;
 pub mod hodge;
 pub mod holomorphic;
+pub mod integer_cohomology;
 pub mod real;
 mod snf;
 
+use chain_complex::{ChainComplex, Chains};
 pub use chains::{HomologyBasis, HomologyGenerator, SparseChain, homology_generators_all};
 pub use cut::{CutGraph, CutMesh, cut_graph, cut_graph_through, cut_mesh};
 pub use cycles::{
@@ -60,21 +63,33 @@ pub use cycles::{
     homologous, homology_generators, intersection_matrix, optimal_homology_basis,
     shortest_homology_basis, shortest_loops_at, shortest_tree_cotree, tree_cotree, tree_cotree_at,
 };
+pub use integer_cohomology::{
+    Cohomology, CohomologyBasis, CohomologyGenerator, cohomology, cohomology_generators,
+    cohomology_mod_p,
+};
 pub use real::{
     RealChain, RealCohomology, combinatorial_laplacian, dual_cocycles, real_cohomology,
 };
 pub use snf::{SmithForm, smith_form};
 #[doc(hidden)]
 pub use snf::{dense_invariant_factors_bigint, dense_invariant_factors_i64};
-use stokes_complex::{CellComplex, ComplexError, Incidence};
+use stokes_complex::{CellComplex, ComplexError};
 
 /// Errors of the homology computations.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum TopologyError {
     /// An entry of the reduced boundary matrix left the 64-bit range during elimination.
     #[error("integer overflow in the Smith normal form of the boundary operator ∂{degree}")]
     Overflow {
         /// The degree k of the boundary operator ∂ₖ being reduced.
+        degree: usize,
+    },
+    /// An entry of the reduced coboundary matrix δ{degree} = ∂{degree+1}ᵀ left the 64-bit range
+    /// during elimination (integer cohomology).
+    #[error("integer overflow in the Smith normal form of the coboundary operator δ{degree}")]
+    CoboundaryOverflow {
+        /// The degree k of the coboundary operator δₖ : Cᵏ → Cᵏ⁺¹ being reduced.
         degree: usize,
     },
     /// The complex did not provide a boundary operator it claims to have.
@@ -188,6 +203,12 @@ pub enum TopologyError {
         /// A vertex where ∂₁ of the chain does not vanish.
         vertex: usize,
     },
+    /// A coefficient field Z/p was asked for with p not a prime.
+    #[error("{p} is not a prime: cohomology over Z/p needs a prime p")]
+    NotPrime {
+        /// The number given.
+        p: u64,
+    },
     /// The loops given as a basis of H₁ do not have a unimodular intersection matrix.
     #[error("the loops are not a basis of H₁: their intersection matrix is not unimodular")]
     NotABasis,
@@ -216,16 +237,34 @@ impl Homology {
     }
 }
 
-/// The rank and invariant factors of one boundary operator.
-fn reduce(b: &Incidence, degree: usize) -> Result<SmithForm, TopologyError> {
-    let cols = (0..b.ncols())
-        .map(|j| {
-            let mut v: Vec<(u32, i64)> = b.column(j).map(|(r, s)| (r as u32, s as i64)).collect();
-            v.sort_unstable_by_key(|e| e.0);
-            v
-        })
+/// The Smith forms of the differentials d₀, …, d_top+1 of a chain complex (d₀ and d_top+1
+/// are zero maps: rank 0, no torsion).
+pub(crate) fn differential_forms<X: ChainComplex>(x: &X) -> Result<Vec<SmithForm>, TopologyError> {
+    let n = x.top();
+    let zero = SmithForm {
+        rank: 0,
+        torsion: Vec::new(),
+    };
+    let mut forms = vec![zero; n + 2];
+    for (k, form) in forms.iter_mut().enumerate().take(n + 1).skip(1) {
+        if x.rank(k) == 0 || x.rank(k - 1) == 0 {
+            continue;
+        }
+        *form = smith_form(x.rank(k - 1), x.differential(k)?).ok_or_else(|| x.overflow(k))?;
+    }
+    Ok(forms)
+}
+
+/// The homology groups of a chain complex from the Smith forms of its differentials:
+/// bₖ = rank Fₖ − rank dₖ − rank dₖ₊₁, torsion of Hₖ = the invariant factors > 1 of dₖ₊₁.
+pub(crate) fn homology_of<X: ChainComplex>(x: &X) -> Result<Homology, TopologyError> {
+    let forms = differential_forms(x)?;
+    let n = x.top();
+    let betti = (0..=n)
+        .map(|k| x.rank(k) - forms[k].rank - forms[k + 1].rank)
         .collect();
-    smith_form(b.nrows(), cols).ok_or(TopologyError::Overflow { degree })
+    let torsion = (0..=n).map(|k| forms[k + 1].torsion.clone()).collect();
+    Ok(Homology { betti, torsion })
 }
 
 /// The integral homology of `c` in every degree 0..=dim: Betti numbers and torsion.
@@ -236,21 +275,5 @@ fn reduce(b: &Incidence, degree: usize) -> Result<SmithForm, TopologyError> {
 /// overflow over big integers; never met on boundary matrices of manifolds in practice), and
 /// [`TopologyError::Complex`] if the complex fails to give one of its boundary operators.
 pub fn homology<C: CellComplex + ?Sized>(c: &C) -> Result<Homology, TopologyError> {
-    let n = c.dim();
-    // rank[k] = rank ∂ₖ for k = 1..=n; rank ∂₀ = rank ∂ₙ₊₁ = 0
-    let mut rank = vec![0usize; n + 2];
-    let mut factors: Vec<Vec<u64>> = vec![Vec::new(); n + 2];
-    for k in 1..=n {
-        if c.num_cells(k) == 0 || c.num_cells(k - 1) == 0 {
-            continue;
-        }
-        let s = reduce(c.boundary(k)?, k)?;
-        rank[k] = s.rank;
-        factors[k] = s.torsion;
-    }
-    let betti = (0..=n)
-        .map(|k| c.num_cells(k) - rank[k] - rank[k + 1])
-        .collect();
-    let torsion = (0..=n).map(|k| factors[k + 1].clone()).collect();
-    Ok(Homology { betti, torsion })
+    homology_of(&Chains(c))
 }
