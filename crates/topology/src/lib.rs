@@ -46,6 +46,7 @@
 mod chain_complex;
 pub mod chains;
 pub mod cohomology;
+pub mod cup;
 pub mod cut;
 pub mod cycles;
 pub mod harmonic;
@@ -57,6 +58,7 @@ mod snf;
 
 use chain_complex::{ChainComplex, Chains};
 pub use chains::{HomologyBasis, HomologyGenerator, SparseChain, homology_generators_all};
+pub use cup::{CupForm, cup_form, cup_product};
 pub use cut::{CutGraph, CutMesh, cut_graph, cut_graph_through, cut_mesh};
 pub use cycles::{
     EdgePath, TreeCotree, cycle_coordinates, dual_cocycle, fundamental_group_generators,
@@ -208,6 +210,26 @@ pub enum TopologyError {
     NotPrime {
         /// The number given.
         p: u64,
+    },
+    /// A 2-cell that is not a triangle where simplices are needed (the cup product).
+    #[error("face {face} is not a triangle ({reason}): the cup product needs simplices")]
+    NotATriangle {
+        /// The 2-cell.
+        face: usize,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// The cup form needs a closed, connected, orientable surface.
+    #[error("the cup form needs a closed, connected, orientable surface: {reason}")]
+    NotClosedOrientable {
+        /// Why the complex is not one (naming the edge, the component count, …).
+        reason: String,
+    },
+    /// An integer result left the 64-bit range.
+    #[error("integer overflow in {what}")]
+    ArithmeticOverflow {
+        /// The computation.
+        what: &'static str,
     },
     /// The loops given as a basis of H₁ do not have a unimodular intersection matrix.
     #[error("the loops are not a basis of H₁: their intersection matrix is not unimodular")]
