@@ -49,6 +49,7 @@ pub mod cohomology;
 pub mod cup;
 pub mod cut;
 pub mod cycles;
+pub mod fundamental_group;
 pub mod harmonic;
 pub mod hodge;
 pub mod holomorphic;
@@ -65,6 +66,7 @@ pub use cycles::{
     homologous, homology_generators, intersection_matrix, optimal_homology_basis,
     shortest_homology_basis, shortest_loops_at, shortest_tree_cotree, tree_cotree, tree_cotree_at,
 };
+pub use fundamental_group::{AbelianGroup, FundamentalGroup, Word, fundamental_group};
 pub use integer_cohomology::{
     Cohomology, CohomologyBasis, CohomologyGenerator, cohomology, cohomology_generators,
     cohomology_mod_p,
