@@ -1,4 +1,5 @@
-//! `stokes homology`: Betti numbers and torsion over the integers, in every degree.
+//! `stokes homology`: Betti numbers and torsion over the integers, in every degree; with
+//! flags, integer cohomology, cohomology over Z/p, the cup form and a presentation of π₁.
 
 use crate::input::{Input, InputArgs};
 use clap::Args;
@@ -6,8 +7,8 @@ use serde_json::{Value, json};
 use std::io::Write;
 use std::path::PathBuf;
 use stokes_complex::io::IoError;
-use stokes_complex::{CellComplex, PolygonComplex, SurfaceMesh};
-use stokes_topology::EdgePath;
+use stokes_complex::{CellComplex, NONE, PolygonComplex, SurfaceMesh};
+use stokes_topology::{EdgePath, FundamentalGroup};
 
 /// Arguments of `stokes homology`.
 #[derive(Args, Debug)]
@@ -30,7 +31,32 @@ pub struct HomologyArgs {
     /// to this PNG (surface meshes).
     #[arg(long, value_name = "FILE.png")]
     png: Option<PathBuf>,
+    /// Also report the integral cohomology Hᵏ(C; Z) (any complex): Betti numbers and
+    /// torsion, from the Smith normal form of the coboundaries (the torsion of Hᵏ is that of
+    /// Hₖ₋₁).
+    #[arg(long)]
+    cohomology: bool,
+    /// Also report the Betti numbers of cohomology over Z/P for the prime P (any complex),
+    /// as persistence libraries compute them.
+    #[arg(long, value_name = "P")]
+    prime: Option<u64>,
+    /// Also report the cup form H¹ × H¹ → H² ≅ Z of a closed orientable triangulated surface:
+    /// the integer matrix ⟨αᵢ ⌣ αⱼ, [M]⟩ in the basis αᵢ dual to the printed generator loops
+    /// (those --generators writes); antisymmetric, determinant 1, minus the inverse of the
+    /// loops' intersection matrix.
+    #[arg(long)]
+    cup: bool,
+    /// Also report a presentation of the fundamental group π₁ of a surface mesh, based at
+    /// its lowest vertex (of that vertex's component): the generator count and the
+    /// relations as lists of [generator, ±1] letters (one relation on a closed surface, none
+    /// with boundary). With --generators and --png the loops are then the π₁ generators,
+    /// based at that vertex.
+    #[arg(long = "fundamental-group")]
+    fundamental_group: bool,
 }
+
+/// The flags that need a surface mesh, for error messages.
+const SURFACE_FLAGS: &str = "--generators, --png, --cup and --fundamental-group";
 
 /// Writes the generators of every degree as JSON (`stokes homology --chains`).
 fn write_chains<C: CellComplex>(c: &C, path: &std::path::Path) -> crate::CliResult<()> {
@@ -57,11 +83,13 @@ fn write_chains<C: CellComplex>(c: &C, path: &std::path::Path) -> crate::CliResu
     Ok(())
 }
 
-/// Writes the vertices and one closed `l` polyline per loop (1-based OBJ indices).
+/// Writes the vertices and one closed `l` polyline per loop (1-based OBJ indices), after a
+/// comment line saying what the loops are.
 fn write_generators(
     w: &mut dyn Write,
     positions: &[[f64; 3]],
     loops: &[EdgePath],
+    what: &str,
 ) -> Result<(), IoError> {
     let err = |source| IoError::Io {
         path: PathBuf::new(),
@@ -69,7 +97,7 @@ fn write_generators(
     };
     writeln!(
         w,
-        "# stokes homology generators: {} loops (tree-cotree basis of H1)",
+        "# stokes homology generators: {} loops ({what})",
         loops.len()
     )
     .map_err(err)?;
@@ -104,12 +132,23 @@ fn draw_generators(
     Ok(())
 }
 
-/// The report for one complex.
+/// The report for one complex (homology, and cohomology over Z and Z/p when asked for).
 fn report<C: CellComplex>(
     c: &C,
-    chains: Option<&PathBuf>,
+    a: &HomologyArgs,
 ) -> crate::CliResult<serde_json::Map<String, Value>> {
+    let chains = a.chains.as_ref();
     let h = stokes_topology::homology(c)?;
+    let cohomology = if a.cohomology {
+        let h = stokes_topology::cohomology(c)?;
+        Some(json!({"betti": h.betti, "torsion": h.torsion}))
+    } else {
+        None
+    };
+    let mod_p = match a.prime {
+        Some(p) => Some(json!({"p": p, "betti": stokes_topology::cohomology_mod_p(c, p)?})),
+        None => None,
+    };
     if let Some(path) = chains {
         write_chains(c, path)?;
     }
@@ -137,7 +176,76 @@ fn report<C: CellComplex>(
     let genus = (c.dim() == 2 && components == 1 && loops == Some(0) && orientable == Some(true))
         .then(|| h.betti[1] / 2);
     m.insert("genus".into(), json!(genus));
+    if let Some(v) = cohomology {
+        m.insert("cohomology".into(), v);
+    }
+    if let Some(v) = mod_p {
+        m.insert("cohomology_mod_p".into(), v);
+    }
     Ok(m)
+}
+
+/// The surface-only results: the loops to write or draw, the cup form and π₁ (each only
+/// when asked for), all computed before anything is written.
+struct SurfaceResults {
+    loops: Vec<EdgePath>,
+    what: String,
+    cup: Option<Vec<Vec<i64>>>,
+    pi1: Option<FundamentalGroup>,
+}
+
+fn surface_results(a: &HomologyArgs, surface: &SurfaceMesh) -> crate::CliResult<SurfaceResults> {
+    let pi1 = if a.fundamental_group {
+        let base = (0..surface.num_vertices())
+            .find(|&v| surface.vertex_halfedge(v) != NONE)
+            .ok_or("--fundamental-group needs a surface with at least one face")?;
+        Some(stokes_topology::fundamental_group(surface, base)?)
+    } else {
+        None
+    };
+    let (loops, what) = match &pi1 {
+        Some(p) => (
+            p.loops.clone(),
+            format!("pi1 generators based at vertex {} (0-based)", p.base),
+        ),
+        None => (
+            stokes_topology::homology_generators(surface)?,
+            "tree-cotree basis of H1".to_string(),
+        ),
+    };
+    let cup = if a.cup {
+        Some(stokes_topology::cup_form(surface, &loops)?.matrix)
+    } else {
+        None
+    };
+    Ok(SurfaceResults {
+        loops,
+        what,
+        cup,
+        pi1,
+    })
+}
+
+/// A presentation as text: <g0, g1 | g0 g1 g0^-1 g1^-1>.
+fn presentation_text(p: &FundamentalGroup) -> String {
+    let gens: Vec<String> = (0..p.num_generators()).map(|i| format!("g{i}")).collect();
+    let rels: Vec<String> = p
+        .relations
+        .iter()
+        .map(|r| {
+            r.iter()
+                .map(|&(g, e)| {
+                    if e > 0 {
+                        format!("g{g}")
+                    } else {
+                        format!("g{g}^-1")
+                    }
+                })
+                .collect::<Vec<_>>()
+                .join(" ")
+        })
+        .collect();
+    format!("<{} | {}>", gens.join(", "), rels.join(", "))
 }
 
 /// Runs the command.
@@ -151,49 +259,75 @@ pub fn run(a: &HomologyArgs) -> crate::CliResult<()> {
         args.builtin = Some("genus2".into());
     }
     let mut generators = None;
+    let mut surface_out = None;
+    let needs_surface = a.generators.is_some() || a.png.is_some() || a.cup || a.fundamental_group;
     let (name, mut m) = match args.load()? {
         Input::Mesh(mesh, name) if !mesh.tets.is_empty() => {
-            if a.generators.is_some() || a.png.is_some() {
+            if needs_surface {
                 return Err(
-                    "--generators and --png need a surface mesh, not a tetrahedral one".into(),
+                    format!("{SURFACE_FLAGS} need a surface mesh, not a tetrahedral one").into(),
                 );
             }
-            (name, report(&mesh.to_simplicial()?, a.chains.as_ref())?)
+            (name, report(&mesh.to_simplicial()?, a)?)
         }
         Input::Mesh(mesh, name) => {
-            if a.generators.is_some() || a.png.is_some() {
-                let surface = SurfaceMesh::new(mesh.positions.len(), &mesh.faces)
-                    .map_err(|e| format!("--generators and --png need a manifold surface: {e}"))?;
-                let loops = stokes_topology::homology_generators(&surface)?;
+            // everything that can fail is computed before any file is written
+            let surface = if needs_surface {
+                Some(
+                    SurfaceMesh::new(mesh.positions.len(), &mesh.faces)
+                        .map_err(|e| format!("{SURFACE_FLAGS} need a manifold surface: {e}"))?,
+                )
+            } else {
+                None
+            };
+            let complex = PolygonComplex::new(mesh.positions.len(), &mesh.faces)?;
+            let r = surface
+                .as_ref()
+                .map(|s| surface_results(a, s))
+                .transpose()?;
+            let m = report(&complex, a)?;
+            if let Some(r) = &r {
                 if let Some(path) = &a.generators {
                     stokes_complex::io::write_atomic(path, |w| {
-                        write_generators(w, &mesh.positions, &loops)
+                        write_generators(w, &mesh.positions, &r.loops, &r.what)
                     })?;
-                    generators = Some((loops.len(), path.display().to_string()));
+                    generators = Some((r.loops.len(), path.display().to_string()));
                 }
                 if let Some(path) = &a.png {
-                    draw_generators(&mesh, &loops, path)?;
+                    draw_generators(&mesh, &r.loops, path)?;
                 }
             }
-            (
-                name,
-                report(
-                    &PolygonComplex::new(mesh.positions.len(), &mesh.faces)?,
-                    a.chains.as_ref(),
-                )?,
+            surface_out = r;
+            (name, m)
+        }
+        _ if needs_surface => {
+            return Err(format!(
+                "{SURFACE_FLAGS} need a surface mesh (--mesh or a built-in surface)"
             )
+            .into());
         }
-        _ if a.generators.is_some() || a.png.is_some() => {
-            return Err(
-                "--generators and --png need a surface mesh (--mesh or a built-in surface)".into(),
-            );
-        }
-        Input::Image(img, name) => (name, report(&img.grid(1.0)?, a.chains.as_ref())?),
+        Input::Image(img, name) => (name, report(&img.grid(1.0)?, a)?),
         Input::Volume(vol, name) => {
             let solid = vol.threshold(args.threshold).to_cubical(vol.spacing)?;
-            (name, report(&solid, a.chains.as_ref())?)
+            (name, report(&solid, a)?)
         }
     };
+    if let Some(r) = &surface_out {
+        if let Some(c) = &r.cup {
+            m.insert("cup_product".into(), json!(c));
+        }
+        if let Some(p) = &r.pi1 {
+            let relations: Vec<Vec<[i64; 2]>> = p
+                .relations
+                .iter()
+                .map(|w| w.iter().map(|&(g, e)| [g as i64, e as i64]).collect())
+                .collect();
+            m.insert(
+                "fundamental_group".into(),
+                json!({"base": p.base, "generators": p.num_generators(), "relations": relations}),
+            );
+        }
+    }
     m.insert("input".into(), json!(name));
     if let Some((count, _)) = &generators {
         m.insert("generators".into(), json!(count));
@@ -225,6 +359,25 @@ pub fn run(a: &HomologyArgs) -> crate::CliResult<()> {
             other => other.to_string(),
         };
         println!("{}: {text}", k.replace('_', " "));
+    }
+    if let Some(c) = m.get("cohomology") {
+        println!("cohomology betti: {}", c["betti"]);
+        println!("cohomology torsion: {}", c["torsion"]);
+    }
+    if let Some(c) = m.get("cohomology_mod_p") {
+        println!("cohomology mod {}: {}", c["p"], c["betti"]);
+    }
+    if let Some(r) = &surface_out {
+        if let Some(c) = m.get("cup_product") {
+            println!("cup product: {c}");
+        }
+        if let Some(p) = &r.pi1 {
+            println!(
+                "fundamental group: {} (base vertex {})",
+                presentation_text(p),
+                p.base
+            );
+        }
     }
     if let Some((count, path)) = generators {
         println!("generators: {count} loops, wrote {path}");
