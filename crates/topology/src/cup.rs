@@ -18,13 +18,13 @@
 //! wedge product of discrete 1-forms, which averages it over the vertex orderings.
 //!
 //! **The cup form.** On a closed, connected, orientable surface, H² ≅ Z by evaluation on the
-//! fundamental class [M] = Σ_f o_f f (o_f = ±1 orienting the faces coherently, o = +1 on
+//! fundamental class \[M\] = Σ_f o_f f (o_f = ±1 orienting the faces coherently, o = +1 on
 //! face 0: the stored orientation of a [`SurfaceMesh`](stokes_complex::SurfaceMesh), which
 //! is coherent when orientable). For loops γ₁, …, γ₂g that form a basis of H₁ and the dual
-//! cocycles αᵢ (αᵢ(γⱼ) = δᵢⱼ), the matrix Cᵢⱼ = ⟨αᵢ ⌣ αⱼ, [M]⟩ is antisymmetric and
+//! cocycles αᵢ (αᵢ(γⱼ) = δᵢⱼ), the matrix Cᵢⱼ = ⟨αᵢ ⌣ αⱼ, \[M\]⟩ is antisymmetric and
 //! unimodular (Poincaré duality), and C = −X⁻¹ with X the intersection matrix of the loops
 //! ([`intersection_matrix`](crate::intersection_matrix), Xᵢⱼ = γᵢ·γⱼ): on the flat torus
-//! with a, b the x and y loops, a·b = +1 and ⟨dx ⌣ dy, [M]⟩ = +1, so X = C = J and
+//! with a, b the x and y loops, a·b = +1 and ⟨dx ⌣ dy, \[M\]⟩ = +1, so X = C = J and
 //! −X⁻¹ = J. C is the standard symplectic J only for a canonical (symplectic) basis;
 //! tree-cotree loops need not be one.
 
@@ -142,15 +142,15 @@ pub fn cup_product<C: CellComplex + ?Sized>(
 pub struct CupForm {
     /// αᵢ: integer 1-cocycles (one value per edge) with αᵢ(γⱼ) = δᵢⱼ.
     pub dual_cocycles: Vec<Vec<i64>>,
-    /// Cᵢⱼ = ⟨αᵢ ⌣ αⱼ, [M]⟩: antisymmetric, determinant 1, equal to −X⁻¹.
+    /// Cᵢⱼ = ⟨αᵢ ⌣ αⱼ, \[M\]⟩: antisymmetric, determinant 1, equal to −X⁻¹.
     pub matrix: Vec<Vec<i64>>,
-    /// The fundamental class [M]: o_f = ±1 per face (+1 on face 0).
+    /// The fundamental class \[M\]: o_f = ±1 per face (+1 on face 0).
     pub fundamental_class: Vec<i8>,
 }
 
 /// The cup form H¹ × H¹ → H² ≅ Z of a closed, connected, orientable triangulated surface in
 /// the basis α₁, …, α₂g of H¹ dual to the loops γ₁, …, γ₂g (a basis of H₁, e.g.
-/// [`homology_generators`](crate::homology_generators)): Cᵢⱼ = ⟨αᵢ ⌣ αⱼ, [M]⟩ ([module
+/// [`homology_generators`](crate::homology_generators)): Cᵢⱼ = ⟨αᵢ ⌣ αⱼ, \[M\]⟩ ([module
 /// documentation](self)). The dual cocycles come from the free generators zₖ of
 /// [`cohomology_generators`] in degree 1: with Pₖⱼ = zₖ(γⱼ) (unimodular when the loops are a
 /// basis), αᵢ = Σₖ (P⁻¹)ᵢₖ zₖ. O(g²·F) after the cohomology generators.
@@ -287,7 +287,7 @@ fn fundamental_class<C: CellComplex + ?Sized>(c: &C) -> Result<Vec<i8>, Topology
         return bad("it is not orientable".into());
     }
     let flips: Vec<i8> = o.flips.iter().map(|&s| s * o.flips[0]).collect();
-    // ∂₂[M] = 0
+    // ∂₂\[M\] = 0
     let d2 = c.boundary(2)?;
     let mut dm = vec![0i64; c.num_cells(1)];
     for (f, &s) in flips.iter().enumerate() {

@@ -20,11 +20,16 @@
 //! assert_eq!(h.torsion, vec![vec![], vec![2], vec![]]); // H₁ = Z ⊕ Z/2
 //! ```
 //!
+//! Integer cohomology Hᵏ(C; Z) with cocycle generators and the Betti numbers over Z/p, from
+//! the Smith normal form of the coboundaries by the same code ([`integer_cohomology`]).
+//!
 //! On surfaces: tree-cotree and shortest homology generators and π₁ loops ([`cycles`]), the
-//! cut graph and cut mesh ([`cut`]), cohomology by slicing with the period matrix and the
-//! dual basis ([`cohomology`]); on any calculus: the Hodge decomposition ω = dη + δΩ + h
-//! ([`hodge`]), harmonic bases ([`harmonic`]) and holomorphic forms with the Riemann period
-//! matrix ([`holomorphic`]) — seed 000 and the Helmholtz–Hodge part of seed 001.
+//! cut graph and cut mesh ([`cut`]), the cup product and cup form ([`cup`]), a presentation
+//! of π₁ by generators and relations ([`fundamental_group`](mod@fundamental_group)),
+//! cohomology by slicing with the period matrix and the dual basis
+//! ([`cohomology`](mod@cohomology)); on any calculus: the Hodge decomposition
+//! ω = dη + δΩ + h ([`hodge`]), harmonic bases ([`harmonic`]) and holomorphic forms with the
+//! Riemann period matrix ([`holomorphic`]) — seed 000 and the Helmholtz–Hodge part of seed 001.
 //!
 //! ```
 //! use stokes_complex::generators;
