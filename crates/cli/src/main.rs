@@ -123,6 +123,8 @@ enum Command {
         Example: stokes homology --mesh bunny.obj\n\
         Example: stokes homology --builtin torus --generators loops.obj --json\n\
         Example: stokes homology --builtin klein-bottle --chains chains.json\n\
+        Example: stokes homology --builtin projective-plane --cohomology --prime 2 --json\n\
+        Example: stokes homology --builtin torus --cup --fundamental-group --json\n\
         Example: stokes homology              (the built-in genus-2 surface)"
     )]
     Homology(homology::HomologyArgs),
