@@ -86,22 +86,21 @@ pub struct CrossfieldArgs {
     json: bool,
 }
 
-/// Parses "V:k,V:k".
+/// Parses "V:k,V:k" ([`stokes_complex::io::numbers::vertex_integers`]); at least one pair.
 fn parse_singularities(s: &str) -> crate::CliResult<Vec<Singularity>> {
-    let mut out = Vec::new();
-    for it in crate::ricci::vertex_items(s, "singularities", "INDEX") {
-        let it = it?;
-        let index: i32 = it.value.trim().parse().map_err(|_| {
-            format!(
-                "--singularities: item {} '{}': the index '{}' is not an integer (1/n turns)",
-                it.number, it.item, it.value
-            )
-        })?;
-        out.push(Singularity {
-            vertex: it.vertex,
-            index,
-        });
-    }
+    use stokes_complex::io::numbers::{ListError, vertex_integers};
+    let pairs = vertex_integers(s, "singularities").map_err(|e| match e {
+        ListError::BadValue {
+            item, text, value, ..
+        } => format!(
+            "--singularities: item {item} '{text}': the index '{value}' is not an integer (1/n turns)"
+        ),
+        e => e.to_string(),
+    })?;
+    let out: Vec<Singularity> = pairs
+        .into_iter()
+        .map(|(vertex, index)| Singularity { vertex, index })
+        .collect();
     if out.is_empty() {
         return Err("--singularities: no VERTEX:INDEX pair given".into());
     }

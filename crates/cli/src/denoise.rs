@@ -6,6 +6,7 @@ use indicatif::ProgressBar;
 use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
 use stokes_complex::Image;
+use stokes_complex::io::numbers::{ListError, check_positive};
 use stokes_complex::raster::{read_image, write_image};
 use stokes_phasefield::images::{self, Restoration, RestoreOptions};
 use stokes_phasefield::segment::{self, SegmentOptions};
@@ -37,11 +38,10 @@ pub enum SolverArg {
 }
 
 /// Parses one number of a comma-separated option list (clap `value_parser` of the AT
-/// commands), naming the offending text on error.
-pub(crate) fn number(s: &str) -> Result<f64, String> {
-    s.trim()
-        .parse::<f64>()
-        .map_err(|e| format!("'{s}' is not a number: {e}"))
+/// commands), naming the offending text on error
+/// ([`stokes_complex::io::numbers::parse_real`]).
+pub(crate) fn number(s: &str) -> Result<f64, stokes_complex::io::numbers::ListError> {
+    stokes_complex::io::numbers::parse_real(s)
 }
 
 /// The built-in inputs.
@@ -148,19 +148,13 @@ impl AtArgs {
             }
         };
         positive("alpha", self.alpha)?;
-        for &l in &self.lambda {
-            positive("lambda", l)?;
-        }
-        if self.lambda.windows(2).any(|w| w[1] >= w[0]) {
-            return Err(format!(
-                "--lambda {:?}: a list of λ values must decrease (a scale space)",
-                self.lambda
-            )
-            .into());
-        }
-        for &e in &self.eps {
-            positive("eps", e)?;
-        }
+        check_positive("lambda", &self.lambda, true).map_err(|e| match e {
+            ListError::NotDecreasing { values, .. } => {
+                format!("--lambda {values:?}: a list of λ values must decrease (a scale space)")
+            }
+            e => e.to_string(),
+        })?;
+        check_positive("eps", &self.eps, false)?;
         positive("tol", self.tol)?;
         if self.max_iter == 0 {
             return Err("--max-iter must be at least 1".into());

@@ -7,6 +7,7 @@ use serde_json::{Value, json};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
+use stokes_complex::io::numbers::ListError;
 use stokes_complex::io::{Attribute, IoError, MeshData};
 use stokes_complex::{CellComplex, Embedded, SurfaceMesh};
 use stokes_dec::{Barycentric, Calculus, D1, Dim2, Dim3, Form, Primal};
@@ -103,28 +104,19 @@ fn compute<'a>(
     Err("no dual structure worked".into())
 }
 
-/// Reads a 1-form: `n` numbers separated by white space, `#` comments.
+/// Reads a 1-form: `n` numbers separated by white space, `#` comments
+/// ([`stokes_complex::io::numbers::read_values`]).
 fn read_form(path: &Path, n: usize) -> crate::CliResult<Vec<f64>> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let mut v = Vec::with_capacity(n);
-    for (line_no, line) in text.lines().enumerate() {
-        let line = line.split('#').next().unwrap_or("");
-        for tok in line.split_whitespace() {
-            let x: f64 = tok.parse().map_err(|_| {
-                format!(
-                    "{}:{}: '{tok}' is not a number",
-                    path.display(),
-                    line_no + 1
-                )
-            })?;
-            if !x.is_finite() {
-                return Err(
-                    format!("{}:{}: '{tok}' is not finite", path.display(), line_no + 1).into(),
-                );
-            }
-            v.push(x);
+    let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let v = stokes_complex::io::numbers::read_values(&bytes).map_err(|e| match e {
+        ListError::NotANumber { line, token } => {
+            format!("{}:{line}: '{token}' is not a number", path.display())
         }
-    }
+        ListError::NotFinite { line, token } => {
+            format!("{}:{line}: '{token}' is not finite", path.display())
+        }
+        e => format!("{}: {e}", path.display()),
+    })?;
     if v.len() != n {
         return Err(format!(
             "{}: the mesh has {n} edges, the file holds {} values",

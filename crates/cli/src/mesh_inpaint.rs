@@ -9,6 +9,7 @@ use clap::Args;
 use serde_json::json;
 use std::path::{Path, PathBuf};
 use stokes_complex::io;
+use stokes_complex::io::numbers::ListError;
 use stokes_phasefield::mesh;
 use stokes_phasefield::surfaces::angle_deg;
 
@@ -42,40 +43,17 @@ pub struct MeshInpaintArgs {
     pub json: bool,
 }
 
-/// Reads a face mask: one 0-based face id per line; errors name the line and the id.
+/// Reads a face mask: one 0-based face id per line; errors name the line and the id
+/// ([`stokes_complex::io::numbers::read_face_ids`]).
 pub(crate) fn read_mask(path: &Path, faces: usize) -> crate::CliResult<Vec<usize>> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let mut ids = Vec::new();
-    let mut seen = vec![false; faces];
-    for (k, line) in text.lines().enumerate() {
-        let s = line.trim();
-        if s.is_empty() || s.starts_with('#') {
-            continue;
+    let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    stokes_complex::io::numbers::read_face_ids(&bytes, faces).map_err(|e| match e {
+        // "PATH line N: ..." for the errors of a line
+        e @ (ListError::NotAFaceId { .. } | ListError::FaceOutOfRange { .. }) => {
+            format!("{} {e}", path.display()).into()
         }
-        let f: usize = s.parse().map_err(|_| {
-            format!(
-                "{} line {}: '{s}' is not a face id (a 0-based integer)",
-                path.display(),
-                k + 1
-            )
-        })?;
-        if f >= faces {
-            return Err(format!(
-                "{} line {}: face id {f} is out of range (the mesh has {faces} faces)",
-                path.display(),
-                k + 1
-            )
-            .into());
-        }
-        if !seen[f] {
-            seen[f] = true;
-            ids.push(f);
-        }
-    }
-    if ids.is_empty() {
-        return Err(format!("{}: no face id in the mask", path.display()).into());
-    }
-    Ok(ids)
+        e => format!("{}: {e}", path.display()).into(),
+    })
 }
 
 /// The built-in problem: the 12-per-side cube, the faces within 0.22 of the midpoint of its

@@ -182,36 +182,25 @@ fn dispatch<G: Geometry, N: Dimension>(g: G, a: &OperatorArgs, op: &str) -> crat
     write_operator(&calc, a, op, json!({}))
 }
 
-/// Reads numbers separated by whitespace, any number per line (one weight per vertex, one
-/// form value per cell); errors name the file, the line and the token.
+/// Reads numbers separated by whitespace, any number per line, `#` comments (one weight per
+/// vertex, one form value per cell; [`stokes_complex::io::numbers::read_values`]); errors
+/// name the file, the line and the token.
 fn read_numbers(path: &std::path::Path, what: &str) -> crate::CliResult<Vec<f64>> {
-    let text = std::fs::read_to_string(path)
+    let bytes = std::fs::read(path)
         .map_err(|e| format!("{}: cannot read the {what}s: {e}", path.display()))?;
-    let mut w = Vec::new();
-    for (line, content) in text.lines().enumerate() {
-        for tok in content.split_whitespace() {
-            match tok.parse::<f64>() {
-                Ok(x) if x.is_finite() => w.push(x),
-                Ok(_) => {
-                    return Err(format!(
-                        "{} line {}: {what} {tok} is not finite",
-                        path.display(),
-                        line + 1
-                    )
-                    .into());
-                }
-                Err(_) => {
-                    return Err(format!(
-                        "{} line {}: {tok:?} is not a number",
-                        path.display(),
-                        line + 1
-                    )
-                    .into());
-                }
+    stokes_complex::io::numbers::read_values(&bytes).map_err(|e| {
+        use stokes_complex::io::numbers::ListError;
+        let p = path.display();
+        match e {
+            ListError::NotANumber { line, token } => {
+                format!("{p} line {line}: {token:?} is not a number").into()
             }
+            ListError::NotFinite { line, token } => {
+                format!("{p} line {line}: {what} {token} is not finite").into()
+            }
+            e => format!("{p}: {e}").into(),
         }
-    }
-    Ok(w)
+    })
 }
 
 /// Writes the named operator of `calc` (and its cells), prints the summary; `extra` holds

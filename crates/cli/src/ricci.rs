@@ -74,70 +74,13 @@ pub struct RicciArgs {
     json: bool,
 }
 
-/// One `VERTEX:VALUE` item of a vertex list option: its 1-based position, the item, the
-/// vertex id and the value text (not yet parsed).
-pub(crate) struct VertexItem<'a> {
-    pub number: usize,
-    pub item: &'a str,
-    pub vertex: usize,
-    pub value: &'a str,
-}
-
-/// Splits the option `--what` "V:x,V:x" (blank items skipped) into its items, lazily and in
-/// order, with an error naming the item for one that is not `VERTEX:<value_name>` or has a
-/// bad vertex id.
-pub(crate) fn vertex_items<'a>(
-    s: &'a str,
-    what: &'a str,
-    value_name: &'a str,
-) -> impl Iterator<Item = crate::CliResult<VertexItem<'a>>> + 'a {
-    s.split(',')
-        .map(str::trim)
-        .filter(|t| !t.is_empty())
-        .enumerate()
-        .map(move |(i, item)| {
-            let Some((v, x)) = item.split_once(':') else {
-                return Err(format!(
-                    "--{what}: item {} '{item}' is not VERTEX:{value_name}",
-                    i + 1
-                )
-                .into());
-            };
-            let vertex: usize = v
-                .trim()
-                .parse()
-                .map_err(|_| format!("--{what}: item {} '{item}': bad vertex id '{v}'", i + 1))?;
-            Ok(VertexItem {
-                number: i + 1,
-                item,
-                vertex,
-                value: x,
-            })
-        })
-}
-
-/// Parses "V:x,V:x" with `scale` applied to x.
-fn parse_cones(s: &str, scale: f64, what: &str) -> crate::CliResult<Vec<Cone>> {
-    let mut out = Vec::new();
-    for it in vertex_items(s, what, "VALUE") {
-        let VertexItem {
-            number,
-            item,
-            vertex,
-            value: x,
-        } = it?;
-        let value: f64 = x
-            .trim()
-            .parse()
-            .map_err(|_| format!("--{what}: item {number} '{item}': bad value '{x}'"))?;
-        if !value.is_finite() {
-            return Err(
-                format!("--{what}: item {number} '{item}': the value is not finite").into(),
-            );
-        }
-        out.push(Cone::radians(vertex, value * scale));
-    }
-    Ok(out)
+/// Parses "V:x,V:x" with `scale` applied to x
+/// ([`stokes_complex::io::numbers::vertex_reals`]).
+fn parse_cones(s: &str, scale: f64, what: &'static str) -> crate::CliResult<Vec<Cone>> {
+    Ok(stokes_complex::io::numbers::vertex_reals(s, what, scale)?
+        .into_iter()
+        .map(|(vertex, value)| Cone::radians(vertex, value))
+        .collect())
 }
 
 /// Runs the command.

@@ -1,5 +1,5 @@
 //! Readers and writers for meshes (OBJ, PLY, OFF, MEDIT `.mesh`), sparse matrices (Matrix
-//! Market) and gray-level volumes (DGtal `.vol`).
+//! Market), gray-level volumes (DGtal `.vol`) and plain-text number lists.
 //!
 //! **Conventions shared by every mesh format.**
 //!
@@ -25,6 +25,7 @@
 //! | [`medit`] | MEDIT `.mesh` ascii | vertices, triangles, quads, tetrahedra, refs | the same |
 //! | [`mtx`] | Matrix Market coordinate | real, integer, pattern; general, symmetric, skew | real and integer |
 //! | [`vol`] | DGtal `.vol` | 8-bit volumes | 8-bit volumes |
+//! | [`numbers`] | plain-text numbers | per-cell values, face masks, `VERTEX:VALUE` and number lists | — |
 //!
 //! ```
 //! use stokes_complex::io::{self, MeshData, PlyFormat};
@@ -48,6 +49,7 @@ use std::path::{Path, PathBuf};
 
 pub mod medit;
 pub mod mtx;
+pub mod numbers;
 pub mod obj;
 pub mod off;
 pub mod ply;
