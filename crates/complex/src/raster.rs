@@ -164,19 +164,48 @@ mod files {
         }
     }
 
+    /// The most samples (pixels × channels after conversion: 1 for gray, 3 for colour) that
+    /// [`decode_image`] accepts: 2²⁶, so that the `f64` values take at most 512 MiB. A PNG
+    /// compresses a uniform image about a thousandfold, so without a cap a file of a few
+    /// hundred kilobytes could ask for gigabytes.
+    pub const MAX_IMAGE_SAMPLES: usize = 1 << 26;
+
     /// Decodes an image from bytes in the given format: gray images (with or without
     /// alpha) give 1 channel, colour images 3 (alpha dropped); 8- and 16-bit samples are
     /// scaled to [0, 1] exactly (v/255, v/65535).
     ///
+    /// The size in the header is checked against [`MAX_IMAGE_SAMPLES`] before any pixel is
+    /// decoded.
+    ///
     /// # Errors
-    /// [`IoError::Parse`] for a corrupt or truncated file.
+    /// [`IoError::Parse`] for a corrupt or truncated file; [`IoError::Unsupported`] for an
+    /// image of more than [`MAX_IMAGE_SAMPLES`] samples.
     pub fn decode_image(bytes: &[u8], format: image::ImageFormat) -> Result<Image, IoError> {
-        let img =
-            image::load_from_memory_with_format(bytes, format).map_err(|e| IoError::Parse {
+        use image::ImageDecoder;
+        let parse = |e: image::ImageError| IoError::Parse {
+            format: "image",
+            line: 0,
+            message: e.to_string(),
+        };
+        let decoder = image::ImageReader::with_format(std::io::Cursor::new(bytes), format)
+            .into_decoder()
+            .map_err(parse)?;
+        let (w, h) = decoder.dimensions();
+        let channels = if decoder.color_type().has_color() {
+            3
+        } else {
+            1
+        };
+        let samples = (w as u64) * (h as u64) * channels;
+        if samples > MAX_IMAGE_SAMPLES as u64 {
+            return Err(IoError::Unsupported {
                 format: "image",
-                line: 0,
-                message: e.to_string(),
-            })?;
+                message: format!(
+                    "{w} × {h} × {channels} = {samples} samples exceed the limit of {MAX_IMAGE_SAMPLES}"
+                ),
+            });
+        }
+        let img = image::DynamicImage::from_decoder(decoder).map_err(parse)?;
         let (w, h) = (img.width() as usize, img.height() as usize);
         let gray = !img.color().has_color();
         let data: Vec<f64> = if gray {
@@ -227,6 +256,28 @@ mod files {
                 message: "a colour image cannot be written as PGM; use .ppm or .png".into(),
             });
         }
+        let bytes = encode_image(img, format, bits)?;
+        write_atomic(path, |w| {
+            w.write_all(&bytes).map_err(|source| IoError::Io {
+                path: path.to_path_buf(),
+                source,
+            })
+        })
+    }
+
+    /// Encodes an image in the given format (PNG, or PNM: PGM for 1 channel, PPM for 3)
+    /// with 8 or 16 bits per sample, values clamped to [0, 1] and rounded (v·255 or
+    /// v·65535), so that [`decode_image`] of a 16-bit encoding of a decoded image gives the
+    /// same values back.
+    ///
+    /// # Errors
+    /// [`IoError::Unsupported`] for a bit depth other than 8 or 16, or when the encoder
+    /// refuses the image.
+    pub fn encode_image(
+        img: &Image,
+        format: image::ImageFormat,
+        bits: u8,
+    ) -> Result<Vec<u8>, IoError> {
         let (w, h) = (img.width() as u32, img.height() as u32);
         let q = |v: f64, m: f64| (v.clamp(0.0, 1.0) * m).round();
         let dynimg = match (bits, img.channels()) {
@@ -271,13 +322,7 @@ mod files {
                 format: "image",
                 message: e.to_string(),
             })?;
-        let bytes = buf.into_inner();
-        write_atomic(path, |w| {
-            w.write_all(&bytes).map_err(|source| IoError::Io {
-                path: path.to_path_buf(),
-                source,
-            })
-        })
+        Ok(buf.into_inner())
     }
 
     fn unsupported(m: &str) -> IoError {
@@ -345,4 +390,90 @@ mod files {
 }
 
 #[cfg(feature = "image")]
-pub use files::{decode_image, read_image, read_png_slices, write_image};
+pub use files::{
+    MAX_IMAGE_SAMPLES, decode_image, encode_image, read_image, read_png_slices, write_image,
+};
+
+#[cfg(all(test, feature = "image"))]
+mod tests {
+    use super::*;
+    use crate::io::IoError;
+    use image::ImageFormat;
+
+    fn ramp(w: usize, h: usize, c: usize) -> Image {
+        let n = w * h * c;
+        Image::new(
+            w,
+            h,
+            c,
+            (0..n)
+                .map(|i| (i * 4099 % 65536) as f64 / 65535.0)
+                .collect(),
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn sixteen_bit_encodings_decode_to_the_same_values() {
+        for format in [ImageFormat::Png, ImageFormat::Pnm] {
+            for c in [1, 3] {
+                let img = ramp(7, 5, c);
+                let bytes = encode_image(&img, format, 16).unwrap();
+                assert_eq!(decode_image(&bytes, format).unwrap(), img, "{format:?} {c}");
+            }
+            // 8 bits: the values k/255 survive exactly
+            let img = Image::new(4, 1, 1, vec![0.0, 1.0 / 255.0, 128.0 / 255.0, 1.0]).unwrap();
+            let bytes = encode_image(&img, format, 8).unwrap();
+            assert_eq!(decode_image(&bytes, format).unwrap(), img);
+        }
+        assert!(matches!(
+            encode_image(&ramp(2, 2, 1), ImageFormat::Png, 12),
+            Err(IoError::Unsupported { .. })
+        ));
+    }
+
+    #[test]
+    fn corrupt_images_are_parse_errors() {
+        let good = encode_image(&ramp(3, 3, 3), ImageFormat::Png, 8).unwrap();
+        for cut in [0, 7, 20, 40, 60] {
+            assert!(
+                matches!(
+                    decode_image(&good[..cut], ImageFormat::Png),
+                    Err(IoError::Parse { .. })
+                ),
+                "cut at {cut}"
+            );
+        }
+        assert!(matches!(
+            decode_image(b"P5\n3 2\n255\n\x00\x01", ImageFormat::Pnm),
+            Err(IoError::Parse { .. })
+        ));
+    }
+
+    #[test]
+    fn images_beyond_the_sample_limit_are_refused_before_decoding() {
+        // 8193² = 67 125 249 > 2²⁶ samples; all zeros, so the PNG is about 70 KB
+        let side = 8193u32;
+        let big = image::GrayImage::new(side, side);
+        let mut png = std::io::Cursor::new(Vec::new());
+        big.write_to(&mut png, ImageFormat::Png).unwrap();
+        let png = png.into_inner();
+        assert!(png.len() < 1 << 20, "{} bytes", png.len());
+        match decode_image(&png, ImageFormat::Png) {
+            Err(IoError::Unsupported { message, .. }) => {
+                assert!(message.contains("8193 × 8193 × 1"), "{message}")
+            }
+            other => panic!("{:?}", other.map(|i| (i.width(), i.height()))),
+        }
+        // the header alone decides: a PGM declaring 10⁵ × 10⁵ pixels with no data
+        match decode_image(b"P5\n100000 100000\n255\n\x00", ImageFormat::Pnm) {
+            Err(IoError::Unsupported { message, .. }) => {
+                assert!(message.contains("samples exceed"), "{message}")
+            }
+            Err(e) => panic!("{e}"),
+            Ok(_) => panic!("accepted"),
+        }
+        // one sample under the limit is fine (8192² gray)
+        assert_eq!(MAX_IMAGE_SAMPLES, 8192 * 8192);
+    }
+}
