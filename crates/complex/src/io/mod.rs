@@ -1060,6 +1060,44 @@ mod tests {
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
+    /// Inputs found by scripts/fuzz-info.sh whose error messages carried a control byte of
+    /// the file (a `\r` or `\x1d` in the middle of a token) to the terminal.
+    #[test]
+    fn error_messages_of_corrupt_files_stay_on_one_line() {
+        let cases: [(&str, &[u8]); 4] = [
+            (
+                "OFF",
+                b"OFF\n8 6 12\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n1 0 1\n1 1 1\n0 1 1\n\
+                  4 0 3 2 1\n4 4 5 6 7\n4 0 1 5 4\n4 1 2 6 5\n4 2 3\x1d7 6\n4 3 0 4 7\n",
+            ),
+            (
+                "VOL",
+                b"x: 1\r \ny: 1\r\nz: 2\r6\nv5e.rsion: 1\r\n.2\r\x07\x08",
+            ),
+            (
+                "PLY",
+                b"ply\r\nformat ascii 1.0\r\nobj_\x1dnfo x\r\nelement vertex 3\r\n\
+                  property int16 x\r\nend_header\r\n",
+            ),
+            ("OBJ", b"v 0 0 0\nv 1 0\x1c0\nv 0 1 0\nf 1 2 3\n"),
+        ];
+        for (format, bytes) in cases {
+            let e = match format {
+                "OFF" => off::read(bytes).err(),
+                "PLY" => ply::read(bytes).err(),
+                "OBJ" => obj::read(bytes).err(),
+                _ => vol::read(bytes).err(),
+            };
+            let msg = e.map(|e| e.to_string()).unwrap_or_default();
+            assert!(msg.starts_with(format), "{format}: {msg:?}");
+            assert!(!msg.chars().any(char::is_control), "{format}: {msg:?}");
+            assert!(
+                msg.contains("\\u{1d}") || msg.contains("\\r") || msg.contains("\\u{1c}"),
+                "{msg:?}"
+            );
+        }
+    }
+
     #[test]
     fn error_messages() {
         let e = IoError::Parse {

@@ -18,10 +18,19 @@ pub(crate) fn all_space(bytes: &[u8]) -> bool {
     bytes.iter().all(|&b| is_space(b))
 }
 
-/// A token for an error message: lossy UTF-8, at most 40 characters.
+/// A token for an error message: lossy UTF-8, at most 40 characters, control characters
+/// and line or paragraph separators escaped as Rust writes them (`\r`, `\u{1d}`), so that
+/// a message naming bytes of a corrupt file stays on one line of a terminal.
 pub(crate) fn show(tok: &[u8]) -> String {
     let s = String::from_utf8_lossy(tok);
-    let mut out: String = s.chars().take(40).collect();
+    let mut out = String::new();
+    for c in s.chars().take(40) {
+        if c.is_control() || matches!(c, '\u{2028}' | '\u{2029}') {
+            out.extend(c.escape_debug());
+        } else {
+            out.push(c);
+        }
+    }
     if s.chars().count() > 40 {
         out.push('…');
     }
@@ -248,6 +257,18 @@ mod tests {
         assert_eq!(t.next_token(), Some((&b"g"[..], 4)));
         assert!(t.at_end());
         assert!(matches!(t.f64("x"), Err(IoError::Truncated { .. })));
+    }
+
+    #[test]
+    fn shown_tokens_stay_on_one_line() {
+        // found by scripts/fuzz-info.sh: a flipped byte in a number of an OFF file
+        assert_eq!(show(b"3\x1d7"), "3\\u{1d}7");
+        assert_eq!(show(b"2\r6\n\x0b\x0c\t"), "2\\r6\\n\\u{b}\\u{c}\\t");
+        assert_eq!(show("a\u{2028}b\u{85}é".as_bytes()), "a\\u{2028}b\\u{85}é");
+        assert_eq!(show(b"\xff"), "\u{fffd}");
+        let long = show(&[b'\r'; 50]);
+        assert_eq!(long, format!("{}…", "\\r".repeat(40)));
+        assert!(!long.chars().any(|c| c.is_control()));
     }
 
     #[test]
