@@ -203,6 +203,11 @@ print("stokes info on %d corrupted files (%d mutants per seed, %d seeds, 7 hand-
       % (len(cases), n, (len(cases) - 7) // max(n, 1), stats["ok"], stats["error"], len(failures),
          total, slow[0][0] if slow else 0, slow[0][1] if slow else "-",
          resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024))
+kinds_count = {}
+for _, _, _, how in cases:
+    for h in set(how.split("+")):
+        kinds_count[h] = kinds_count.get(h, 0) + 1
+print("mutations (files with each): " + ", ".join("%s %d" % kv for kv in sorted(kinds_count.items())))
 for name, how, why in failures:
     print("FAIL %s (%s): %s  [%s]" % (name, how, why, os.path.join(work, name)))
 sys.exit(1 if failures else 0)
