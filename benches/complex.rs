@@ -3,7 +3,7 @@
 //! 1M triangles in under 0.5 s on one core with under 150 bytes per triangle; a 1M-triangle
 //! binary PLY read in under 0.5 s. `repair_1m`: [`stokes_complex::repair`] on the same torus
 //! made dirty (every 7th face reversed, every 50th face repeated, a fin of three faces on
-//! every 1000th edge), the figure of docs/repair.md.
+//! every 1000th edge).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
