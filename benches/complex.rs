@@ -2,8 +2,8 @@
 //! index list, and reading binary PLY. Targets (issue "Workspace, generic cell complexes"):
 //! 1M triangles in under 0.5 s on one core with under 150 bytes per triangle; a 1M-triangle
 //! binary PLY read in under 0.5 s. `repair_1m`: [`stokes_complex::repair`] on the same torus
-//! made dirty (every 7th face reversed, every 50th face repeated, a fin of three faces on
-//! every 1000th edge).
+//! made dirty (every 7th face reversed, every 50th face repeated, and on an edge of every
+//! 1000th face a fin triangle, so that three faces share that edge).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
