@@ -1,5 +1,5 @@
-//! Ambrosio–Tortorelli inpainting of the crack-tip problem (seed 002): the disk around the
-//! tip of a crack is unknown; AT fills it, continuing the smooth part and the crack.
+//! Ambrosio–Tortorelli inpainting of the crack-tip problem (Foare, Lachaud, Talbot 2017): the disk
+//! around the tip of a crack is unknown; AT fills it, continuing the smooth part and the crack.
 //! Prints the error inside the hole; writes `at_inpaint_u.png` and `at_inpaint_v.png` into
 //! the directory given as the first argument (default: the temporary directory).
 //!

@@ -1,5 +1,5 @@
 //! Cross fields (4-direction fields on faces) and their singularities, with the index theorem
-//! Σᵥ kᵥ = 4χ (kᵥ in quarter turns; seed 000, (14)).
+//! Σᵥ kᵥ = 4χ (kᵥ in quarter turns; Gu 2024, (14)).
 //!
 //! 1. The smoothest cross field (Knöppel, Crane, Pinkall, Schröder 2013): the eigenvector of
 //!    the smallest eigenvalue of the connection Laplacian of u_f = e^{4iθ_f},

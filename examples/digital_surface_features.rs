@@ -1,4 +1,4 @@
-//! Sharp features of voxel shapes (seed 002, "Feature delineation on digital surfaces"): the
+//! Sharp features of voxel shapes (Coeurjolly, Foare, Gueth, Lachaud 2016): the
 //! digital surface (the boundary surfels of the voxel set), its normals estimated by integral
 //! invariants (the eigenvector of the smallest eigenvalue of the covariance of the voxels in
 //! a ball of radius r = 3 voxels about each surfel), and AT^{2,0} on them as 3-channel data,

@@ -1,5 +1,5 @@
 //! Bases of the harmonic 1-forms (d₁h = 0, d₀ᵀ⋆₁h = 0) of a torus and a genus-2 surface,
-//! built two ways (seed 000, "Algorithm for H¹(M, R)" and "Algorithm for Random Harmonic
+//! built two ways (Gu 2024, "Algorithm for H¹(M, R)" and "Algorithm for Random Harmonic
 //! One-form"):
 //!
 //! 1. from cohomology: the slicing forms ωⱼ of the tree-cotree homology generators γᵢ and

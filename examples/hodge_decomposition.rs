@@ -1,4 +1,4 @@
-//! The Hodge decomposition of a random 1-form, ω = dη + δΩ + h (seed 000, "Hodge
+//! The Hodge decomposition of a random 1-form, ω = dη + δΩ + h (Gu 2024, "Hodge
 //! Decomposition"): dη the ⋆₁-projection onto the exact forms (d₀ᵀ⋆₁d₀ η = d₀ᵀ⋆₁ω), δΩ =
 //! ⋆₁⁻¹d₁ᵀ⋆₂Ω onto the coexact forms (⋆₂d₁⋆₁⁻¹d₁ᵀ⋆₂ Ω = ⋆₂d₁ω) and the harmonic remainder h
 //! with d₁h = 0 and d₀ᵀ⋆₁h = 0.

@@ -1,4 +1,4 @@
-//! A conformal parameterisation of a torus of revolution by a holomorphic 1-form (seed 000,
+//! A conformal parameterisation of a torus of revolution by a holomorphic 1-form (Gu 2024,
 //! "Holomorphic 1-form Basis"): the harmonic basis hₖ from cohomology, the conjugates
 //! ⋆hₖ = Σⱼ Λₖⱼ hⱼ (Λᵀ = W⁻¹S from the wedge and wedge-star matrices), the holomorphic form
 //! ζ = ω + i⋆ω normalised on the a-cycle (∫_a ζ = 1), and the map

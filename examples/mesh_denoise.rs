@@ -1,6 +1,6 @@
 //! Feature-preserving denoising of a triangle mesh by Ambrosio–Tortorelli on its face
-//! normals (seed 002, "Mesh denoising"): a unit cube meshed with 12 × 12 squares per side,
-//! Gaussian vertex noise of σ = 1% of the side; then rounds of
+//! normals (Bonneel, Coeurjolly, Gueth, Lachaud 2018): a unit cube meshed with 12 × 12 squares per
+//! side, Gaussian vertex noise of σ = 1% of the side; then rounds of
 //!
 //!   AT^{2,0} on g = the face normals (u a piecewise smooth normal field, v low on the
 //!   creases), vertices moved to fit the planes of n = u/|u| (Sun et al. 2007),

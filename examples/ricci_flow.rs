@@ -1,4 +1,4 @@
-//! Discrete Ricci flow of the unit sphere to the metric of a cube (seed 000, "Cross Field
+//! Discrete Ricci flow of the unit sphere to the metric of a cube (Gu 2024, "Cross Field
 //! Construction Algorithm", steps 1–2): eight cones of one quarter turn each, K̄ = π/2, at the
 //! vertices nearest to the cube corners (±1, ±1, ±1)/√3, zero curvature elsewhere; Gauss–Bonnet
 //! Σ K̄ = 8 · π/2 = 4π = 2πχ.

@@ -1,7 +1,8 @@
 //! The Helmholtz–Hodge decomposition of a tangent vector field on a torus, through 1-forms:
 //! X ↦ ω = ♭X (edge line integrals, trapezoid rule) ↦ ω = dη + δΩ + h (stokes-topology's
 //! Hodge solver, ⋆₁-orthogonal) ↦ the vector fields ♯dη, ♯δΩ, ♯h (Whitney interpolation at
-//! the face barycentres; seed 001, "Whitney forms" and "Helmholtz–Hodge decomposition").
+//! the face barycentres; MIT DEC lecture 2019, "Whitney forms" and "Helmholtz–Hodge
+//! decomposition").
 //!
 //! The field is built from its exact parts on the torus of revolution (radii R > r):
 //!

@@ -1,6 +1,6 @@
 //! `stokes crossfield`: n-direction and cross fields on triangle meshes — the smoothest field
 //! (singularities placed automatically) or prescribed singularities by the flat-metric method
-//! (seed 000) or a trivial connection — with PLY, OBJ-line and PNG output.
+//! (Gu 2024) or a trivial connection — with PLY, OBJ-line and PNG output.
 
 use crate::stdio::{MeshFormatArg, MeshOut};
 use clap::{Args, ValueEnum};
@@ -21,7 +21,7 @@ use stokes_fields::index::Singularity;
 #[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
 pub enum MethodArg {
     /// Ricci flow to cones λπ/2, transport in the flat metric, harmonic correction of the
-    /// generator holonomy (seed 000; cross fields, n = 4, λ ≤ 3).
+    /// generator holonomy (Gu 2024; cross fields, n = 4, λ ≤ 3).
     FlatMetric,
     /// The least-norm trivial connection (Crane, Desbrun, Schröder 2010; any n).
     TrivialConnection,

@@ -18,7 +18,7 @@ use stokes_phasefield::{
 /// The layout of the unknowns.
 #[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
 pub enum VariantArg {
-    /// u on pixels (2-cells), v on their corners (seed 002's AT^{2,0}).
+    /// u on pixels (2-cells), v on their corners (Foare, Lachaud, Talbot 2016's AT^{2,0}).
     U2v0,
     /// u on pixels as vertices, v on the edges between them (AT^{0,1}).
     U0v1,

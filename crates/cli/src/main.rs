@@ -152,7 +152,7 @@ enum Command {
     Ricci(ricci::RicciArgs),
     /// n-direction and cross fields on a closed triangle mesh: the smoothest field
     /// (singularities placed automatically), or prescribed singularities (indices in 1/n
-    /// turns summing to nχ) by the flat-metric method (Ricci flow, seed 000) or a trivial
+    /// turns summing to nχ) by the flat-metric method (Ricci flow, Gu 2024) or a trivial
     /// connection. Writes the field as PLY face properties, OBJ line segments and a picture.
     #[command(
         after_help = "Example: stokes crossfield --png cross.png              (smoothest cross field on the built-in cube sphere)\n\

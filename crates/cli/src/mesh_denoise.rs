@@ -1,6 +1,6 @@
-//! `stokes mesh-denoise`: Ambrosio–Tortorelli denoising of a triangle mesh (seed 002's loop:
-//! normals → AT → positions), and the mesh helpers shared with `mesh-inpaint` and
-//! `segment --mesh`.
+//! `stokes mesh-denoise`: Ambrosio–Tortorelli denoising of a triangle mesh (Bonneel, Coeurjolly,
+//! Gueth, Lachaud 2018's loop: normals → AT → positions), and the mesh helpers shared with
+//! `mesh-inpaint` and `segment --mesh`.
 
 use crate::stdio::{MeshFormatArg, MeshOut};
 use clap::{Args, ValueEnum};
@@ -17,7 +17,8 @@ use stokes_phasefield::mesh::{self, MeshDual, MeshEvent, MeshOptions, MeshRestor
 pub enum DualArg {
     /// Barycentric dual: positive Hodge stars on every mesh (the default).
     Barycentric,
-    /// Circumcentric dual (seed 002): refused on meshes with a non-positive ⋆₁.
+    /// Circumcentric dual (Bonneel, Coeurjolly, Gueth, Lachaud 2018): refused on meshes with a
+    /// non-positive ⋆₁.
     Circumcentric,
 }
 

@@ -41,7 +41,7 @@ enum Key {
 ///   dual Hodge star ⋆̃ = (−1)ᵏ⁽ⁿ⁻ᵏ⁾ ⋆⁻¹ so that ⋆̃⋆ = (−1)ᵏ⁽ⁿ⁻ᵏ⁾ as in the smooth case.
 /// - The codifferential δₖ = (−1)ⁿ⁽ᵏ⁺¹⁾⁺¹ ⋆̃ d̃ ⋆ = ⋆ₖ₋₁⁻¹ dₖ₋₁ᵀ ⋆ₖ is the adjoint of d for
 ///   the inner products ⟨α, β⟩ = αᵀ⋆β, and Δₖ = dδ + δd is **positive** semidefinite
-///   (seed 001 and libigl write the negative one: libigl's cotmatrix is −d₀ᵀ⋆₁d₀).
+///   (the MIT DEC lecture 2019 and libigl write the negative one: libigl's cotmatrix is −d₀ᵀ⋆₁d₀).
 /// - Dual cells of boundary cells are clipped to the complex (no boundary terms are added):
 ///   the bare Laplacian d₀ᵀ⋆₁d₀ then carries natural (Neumann) boundary conditions; Dirichlet
 ///   conditions are imposed by [`solve_dirichlet`](crate::solve::solve_dirichlet).
@@ -514,7 +514,8 @@ impl<G: Geometry, N: Dimension> Calculus<G, N> {
     }
 
     /// The averaging operator M01 = ½|d₀|: the mean of the two endpoint values on each edge
-    /// (seed 002's M01, used by Ambrosio–Tortorelli to put vertex fields on edges).
+    /// (Foare, Lachaud, Talbot 2016's M01, used by Ambrosio–Tortorelli to put vertex fields on
+    /// edges).
     ///
     /// # Errors
     /// As [`d`](Self::d).

@@ -45,10 +45,10 @@
 //! (the stars must be positive: a well-centred mesh for the circumcentric dual). For the
 //! mixed Voronoi mass of libigl pass `L` and the mixed ⋆₀ to [`smallest_eigenpairs`].
 //!
-//! On a surface the nonzero spectrum of Δ₁ is that of Δ₀ and of Δ₂ together (seed 001, "One-Form
-//! Laplacian Eigenforms"): [`Calculus::exact_eigenform`] turns an eigenfunction φ of Δ₀ into the
-//! eigenform dφ, [`Calculus::coexact_eigenform`] an eigenvector ψ of Δ₂ (a function on the dual
-//! vertices) into δψ = ⋆₁⁻¹d₁ᵀ⋆₂ψ (the seed's ⋆dφ̃), with the same eigenvalue;
+//! On a surface the nonzero spectrum of Δ₁ is that of Δ₀ and of Δ₂ together (MIT DEC lecture 2019,
+//! "One-Form Laplacian Eigenforms"): [`Calculus::exact_eigenform`] turns an eigenfunction φ of Δ₀
+//! into the eigenform dφ, [`Calculus::coexact_eigenform`] an eigenvector ψ of Δ₂ (a function on the
+//! dual vertices) into δψ = ⋆₁⁻¹d₁ᵀ⋆₂ψ (the lecture's ⋆dφ̃), with the same eigenvalue;
 //! [`Calculus::eigenform_residual`] checks it.
 //!
 //! # Heat kernels
@@ -1474,8 +1474,8 @@ impl<G: Geometry, N: Dimension> Calculus<G, N> {
     }
 
     /// The coexact eigenform δψ = ⋆₁⁻¹ d₁ᵀ ⋆₂ ψ of Δ₁ from an eigenvector ψ of Δ₂ (Δ₁δψ =
-    /// δΔ₂ψ; on a surface ψ is a function on the dual vertices, the seed's φ̃ = ⋆ψ, and δψ is
-    /// its ⋆d̃φ̃ up to sign), scaled to unit ⋆₁-norm.
+    /// δΔ₂ψ; on a surface ψ is a function on the dual vertices, the MIT lecture's φ̃ = ⋆ψ, and δψ
+    /// is its ⋆d̃φ̃ up to sign), scaled to unit ⋆₁-norm.
     ///
     /// # Errors
     /// As [`exact_eigenform`](Self::exact_eigenform), with [`codifferential`](Self::codifferential)'s.

@@ -1,5 +1,5 @@
 //! The discrete primal wedge product (Hirani 2003, §7; the antisymmetrised cup product), its
-//! fast kernels, its sparse operators, and the wedge-star ∫ α ∧ ⋆β (seed 000, (10)–(11)).
+//! fast kernels, its sparse operators, and the wedge-star ∫ α ∧ ⋆β (Gu 2024, (10)–(11)).
 //!
 //! For a primal k-form α and a primal l-form β on a simplicial complex, on the
 //! (k+l)-simplex σ = [v₀, …, v_{k+l}] (in its stored orientation),
@@ -14,11 +14,11 @@
 //!
 //! Special cases, computed by fast kernels that the tests check against the general formula:
 //! - 0 ∧ k: (f∧β)(σ) = (mean of f over the k+1 vertices of σ) · β(σ); for k = 1 this is
-//!   diag(M01 f) β with M01 = ½|d₀| (seed 002), and that is the convention used on cubical
-//!   complexes and digital surfaces too (the mean over the 2ᵏ corners for k ≥ 2);
+//!   diag(M01 f) β with M01 = ½|d₀| (Foare, Lachaud, Talbot 2016), and that is the convention used
+//!   on cubical complexes and digital surfaces too (the mean over the 2ᵏ corners for k ≥ 2);
 //! - 1 ∧ 1 on a triangle [v₀, v₁, v₂] with eᵢ = [vᵢ, vᵢ₊₁] (cyclically):
-//!   (α∧β)(σ) = ⅙ Σᵢ |α(eᵢ) α(eᵢ₊₁); β(eᵢ) β(eᵢ₊₁)|, seed 000's formula (10). This *is*
-//!   Hirani's formula (expand the six permutations). Note that seed 000's own derivation ends
+//!   (α∧β)(σ) = ⅙ Σᵢ |α(eᵢ) α(eᵢ₊₁); β(eᵢ) β(eᵢ₊₁)|, Gu's (2024) formula (10). This *is*
+//!   Hirani's formula (expand the six permutations). Note that Gu's own derivation ends
 //!   with the columns in the order (k, j, i), which is the negative: the determinant of (10)
 //!   with the columns (i, j, k) is the right sign.
 //!
@@ -229,7 +229,7 @@ impl<G: Geometry, N: Dimension> Calculus<G, N> {
 
     /// The mean of a 0-form over the vertices of every k-cell, times a k-form: the 0 ∧ k
     /// wedge. Edges through ∂₁ (any complex); higher cells through their vertex lists
-    /// (simplices: Hirani's formula; cubes: seed 002's convention).
+    /// (simplices: Hirani's formula; cubes: Foare, Lachaud, Talbot's convention).
     fn wedge0k(&self, k: usize, f: &[f64], b: &[f64], out: &mut [f64]) -> Result<(), DecError> {
         let g = self.geometry();
         match k {
@@ -272,8 +272,8 @@ impl<G: Geometry, N: Dimension> Calculus<G, N> {
     /// The wedge product α ∧ β of a primal k-form and a primal l-form (k + l ≤ n), with the
     /// output degree in the type. Hirani's discrete wedge (see the [module](self) docs),
     /// computed by fast kernels: 0 ∧ l and k ∧ 0 as a vertex mean times the form (on every
-    /// complex type: seed 002's diag(M01 f) β on grids), 1 ∧ 1 by formula (10) on triangles,
-    /// everything else by [`wedge_reference`](Self::wedge_reference).
+    /// complex type: Foare, Lachaud, Talbot 2016's diag(M01 f) β on grids), 1 ∧ 1 by formula (10)
+    /// on triangles, everything else by [`wedge_reference`](Self::wedge_reference).
     ///
     /// # Errors
     /// [`DecError::WrongComplex`]; [`DecError::Unsupported`] for k, l ≥ 1 on non-simplicial
@@ -325,7 +325,7 @@ impl<G: Geometry, N: Dimension> Calculus<G, N> {
     }
 
     /// The wedge of two primal 1-forms, a primal 2-form: on each triangle [v₀, v₁, v₂] with
-    /// eᵢ = [vᵢ, vᵢ₊₁], (α∧β)(σ) = ⅙ Σᵢ (α(eᵢ) β(eᵢ₊₁) − α(eᵢ₊₁) β(eᵢ)) (seed 000, (10), with
+    /// eᵢ = [vᵢ, vᵢ₊₁], (α∧β)(σ) = ⅙ Σᵢ (α(eᵢ) β(eᵢ₊₁) − α(eᵢ₊₁) β(eᵢ)) (Gu 2024, (10), with
     /// the columns in the order i, j, k; = Hirani's formula). On the embedded triangle of two
     /// constant forms a·dx and b·dx it is exactly ∫_σ (a × b)·n dA. Works on triangle
     /// surfaces and on the triangles of tetrahedral meshes.
@@ -346,9 +346,9 @@ impl<G: Geometry, N: Dimension> Calculus<G, N> {
     }
 
     /// The wedge f ∧ β of a primal 0-form and a primal 1-form: (f∧β)(e) = ½(f(t) + f(h)) β(e)
-    /// on the edge t → h, that is diag(M01 f) β with M01 = ½|d₀| (seed 002). Hirani's formula
-    /// on simplicial complexes, and the grid convention of seed 002 on cubical complexes and
-    /// digital surfaces.
+    /// on the edge t → h, that is diag(M01 f) β with M01 = ½|d₀| (Foare, Lachaud, Talbot 2016).
+    /// Hirani's formula on simplicial complexes, and the grid convention of Foare, Lachaud, Talbot
+    /// on cubical complexes and digital surfaces.
     ///
     /// # Errors
     /// [`DecError::WrongComplex`].
@@ -460,7 +460,7 @@ impl<G: Geometry, N: Dimension> Calculus<G, N> {
 
     /// The wedge-star ∫ α ∧ ⋆β = Σₑ α(e) β(e) ⋆₁(e) of two primal 1-forms: the L² inner
     /// product ⟨α, β⟩ of the calculus's own dual (its ⋆₁). With the circumcentric dual on a
-    /// triangle mesh this is seed 000's formula (11) summed over the faces,
+    /// triangle mesh this is Gu's (2024) formula (11) summed over the faces,
     /// Σ_f ½ Σᵢ cot θᵢ α(eᵢ) β(eᵢ) with eᵢ the edge opposite the angle θᵢ.
     ///
     /// # Errors

@@ -1,5 +1,5 @@
 //! Whitney forms on triangle meshes: the basis functions, Whitney interpolation (sharp ♯),
-//! the de Rham map of vector fields (flat ♭) and the Galerkin mass matrices (seed 001,
+//! the de Rham map of vector fields (flat ♭) and the Galerkin mass matrices (MIT DEC lecture 2019,
 //! "Whitney forms"; Bossavit, "Whitney forms: a class of finite elements for
 //! three-dimensional computations in electromagnetism", 1988).
 //!

@@ -1,8 +1,8 @@
 //! The discrete wedge product: formula (10) by hand, exactness on constant forms, graded
 //! antisymmetry, bilinearity, the Leibniz rule on random complexes, associativity on closed
 //! forms and its failure in general, fast kernels against the general formula, the operator
-//! matrices, grids (seed 002's diag(M01 f) β) and the wedge-star against the cotangent
-//! formula (11).
+//! matrices, grids (Foare, Lachaud, Talbot 2016's diag(M01 f) β) and the wedge-star against the
+//! cotangent formula (11).
 
 use proptest::prelude::*;
 use std::collections::{BTreeSet, HashMap};
@@ -71,7 +71,7 @@ fn formula_10_on_one_triangle_by_hand() {
     // ⅙ det[[1, 3, −2], [4, 5, 1], [1, 1, 1]] = ⅙ (4 − 9 + 2) = −½
     let w = calc.wedge11(&a, &b).unwrap();
     assert!((w.values()[0] + 0.5).abs() < 1e-15, "{:?}", w.values());
-    // the seed's final form with reversed columns (k, j, i) is the negative
+    // Gu's (2024) final form with reversed columns (k, j, i) is the negative
     let seed_final = {
         let (al, be): ([f64; 3], [f64; 3]) = ([1.0, 3.0, -2.0], [4.0, 5.0, 1.0]);
         let det = |c: [usize; 3]| {

@@ -23,7 +23,7 @@
 //! * **Holonomy.** Transporting counter-clockwise around the faces of an interior vertex `v`
 //!   rotates a vector by the angle defect `Kᵥ = 2π − Θᵥ` (mod 2π); around a dual loop that
 //!   bounds a disk, by the sum of the defects of the enclosed vertices (discrete
-//!   Gauss–Bonnet; Crane, Desbrun, Schröder 2010, §2; seed 000, "Cross Fields on Surfaces").
+//!   Gauss–Bonnet; Crane, Desbrun, Schröder 2010, §2; Gu 2024, "Cross Fields on Surfaces").
 //!
 //! ```
 //! use stokes_complex::generators;

@@ -1,4 +1,4 @@
-//! Cross fields with prescribed singularities by the flat-metric method (seed 000, "Cross
+//! Cross fields with prescribed singularities by the flat-metric method (Gu 2024, "Cross
 //! Field Construction Algorithm"), and generator loops as dual loops of faces.
 //!
 //! # The flat-metric method

@@ -9,8 +9,8 @@
 //! k_v = ( Σᵢ wrap(n (θ_{fᵢ₊₁} − θ_{fᵢ} − ρᵢ)) + n K_v ) / 2π
 //! ```
 //!
-//! with `wrap` the principal value in (−π, π] and `K_v = 2π − Θᵥ` the angle defect (seed
-//! 000, index theorem (14); Crane, Desbrun, Schröder 2010, §3). It is an integer, **signed**
+//! with `wrap` the principal value in (−π, π] and `K_v = 2π − Θᵥ` the angle defect (Gu 2024,
+//! index theorem (14); Crane, Desbrun, Schröder 2010, §3). It is an integer, **signed**
 //! (a source or a vortex of a vector field, n = 1, has index +1; a saddle −1), and the
 //! indices of a closed surface sum to `n χ` (Poincaré–Hopf): every dual edge is crossed by
 //! the loops of its two endpoints in opposite directions, so the wrapped differences cancel

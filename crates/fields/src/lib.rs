@@ -31,7 +31,7 @@
 //! The Levi-Civita connection of any edge-length metric, transport and holonomy
 //! (counter-clockwise; around a vertex it is the angle defect), signed singularity indices
 //! in 1/n turns, the smoothest n-direction field (Knöppel et al. 2013), trivial connections
-//! (Crane, Desbrun, Schröder 2010) and the seed's flat-metric cross fields with prescribed
+//! (Crane, Desbrun, Schröder 2010) and Gu's (2024) flat-metric cross fields with prescribed
 //! singularities Σλ = 4χ:
 //!
 //! ```
@@ -41,7 +41,7 @@
 //! use stokes_fields::ricci::RicciOptions;
 //! let torus = generators::torus(2.0, 0.8, 32, 16).unwrap();
 //! let conn = Connection::from_embedding(&torus).unwrap();
-//! // a torus with two singularities of opposite index (the seed's showcase)
+//! // a torus with two singularities of opposite index (Gu's showcase)
 //! let cones = [Singularity { vertex: 0, index: 1 }, Singularity { vertex: 264, index: -1 }];
 //! let cross = flat_metric_cross_field(&conn, &cones, &RicciOptions::default()).unwrap();
 //! let found = cross.field.singularities(&conn).unwrap();

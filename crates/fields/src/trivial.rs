@@ -288,7 +288,7 @@ pub fn trivial_connection_with_loops(
 
 /// The cotangent weight `c_e = ½ (cot α_e + cot β_e)` of every edge (`α_e`, `β_e` the corner
 /// angles opposite `e` in its faces; one term on a boundary edge): the ratio `|⋆e| / |e|` of
-/// the circumcentric dual edge to the primal one (MIT DEC course, seed 001). It may be zero or
+/// the circumcentric dual edge to the primal one (MIT DEC lecture 2019). It may be zero or
 /// negative where opposite angles sum to π or more.
 pub fn cotan_edge_weights(conn: &Connection<'_>) -> Vec<f64> {
     let mesh = conn.mesh();

@@ -1,6 +1,6 @@
-//! Feature delineation on digital surfaces (seed 002): the boundary of a voxel set, its
-//! normals estimated by integral invariants, and AT^{2,0} on them as 3-channel data; v
-//! marks the sharp features.
+//! Feature delineation on digital surfaces (Coeurjolly, Foare, Gueth, Lachaud 2016): the boundary
+//! of a voxel set, its normals estimated by integral invariants, and AT^{2,0} on them as 3-channel
+//! data; v marks the sharp features.
 //!
 //! **Normals** ([`integral_invariant_normals`]): the integral-invariant covariance estimator
 //! of Pottmann et al. (2007) as digitised by Coeurjolly, Lachaud and Levallois (2014,

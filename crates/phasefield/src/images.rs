@@ -185,7 +185,8 @@ pub fn pixel_v(
 
 /// Restores an image with the Ambrosio–Tortorelli model: denoising without a mask,
 /// inpainting with one ([`known_pixels`]: α = 0 on the unknown pixels, where u starts from
-/// uniform random values, as in seed 002). `observer` sees the model's events (progress).
+/// uniform random values, as in Foare, Lachaud, Talbot 2016). `observer` sees the model's events
+/// (progress).
 ///
 /// # Errors
 /// [`PhaseFieldError::SizeMismatch`] for a mask of another size, the schedule's and the

@@ -1,6 +1,7 @@
 //! # stokes-phasefield
 //!
-//! The Ambrosio–Tortorelli functional in discrete exterior calculus (seed 002): piecewise
+//! The Ambrosio–Tortorelli functional in discrete exterior calculus (Foare, Lachaud, Talbot 2016;
+//! Coeurjolly, Foare, Gueth, Lachaud 2016; Bonneel, Coeurjolly, Gueth, Lachaud 2018): piecewise
 //! smooth restoration with a discontinuity field v, on any 2-complex of
 //! [`stokes_dec::Calculus`] — images now ([`images`]), digital surfaces and triangle meshes
 //! with the same [`AtModel`].
@@ -23,8 +24,8 @@
 //! edges, δ₂ = ⋆₁⁻¹ d₁ᵀ ⋆₂, δ₁ = ⋆₀⁻¹ d₀ᵀ ⋆₁. The data g has channels g₁ … gₙ (n = 1 grey,
 //! 3 colour, or any vector-valued field); α may vary per cell (0 on unknown data).
 //!
-//! **AT^{2,0}** ([`Variant::U2V0`], the seed's formulation): uᵢ, gᵢ primal 2-forms, v a
-//! primal 0-form,
+//! **AT^{2,0}** ([`Variant::U2V0`], Foare, Lachaud, Talbot's formulation): uᵢ, gᵢ primal 2-forms, v
+//! a primal 0-form,
 //!
 //! ```text
 //! AT(u, v) = Σᵢ ⟨uᵢ − gᵢ, diag(α)(uᵢ − gᵢ)⟩₂ + Σᵢ ⟨diag(M01 v) δ₂uᵢ, diag(b)·diag(M01 v) δ₂uᵢ⟩₁
@@ -42,9 +43,9 @@
 //! (M01ᵀ diag(b ⋆₁ Σᵢ(δ₂uᵢ)²) M01 + λε d₀ᵀ⋆₁d₀ + λ/(4ε) ⋆₀) v = λ/(4ε) ⋆₀ 1
 //! ```
 //!
-//! These are the seed's systems with its Gₖ = ⋆ₖ, A = d₀, B′ = δ₂. The seed writes the
+//! These are Foare, Lachaud, Talbot's systems with their Gₖ = ⋆ₖ, A = d₀, B′ = δ₂. They write the
 //! cross term of the u-matrix with a minus sign (αG₂ − B′ᵀ diag(M01 v)² G₁B′), a sign that
-//! belongs to its convention for B′ᵀ (DGtal's primal and dual derivatives differ by one);
+//! belongs to their convention for B′ᵀ (DGtal's primal and dual derivatives differ by one);
 //! with the plain matrix transpose, as here, the term is +δ₂ᵀ(…)δ₂, positive semidefinite,
 //! and both systems are exactly the stationarity conditions of AT as written above (with
 //! δ₂ᵀ⋆₁ = ⋆₂d₁, the u-matrix's cross term is ⋆₂ d₁ diag(b (M01v)² ⋆₁⁻¹) d₁ᵀ ⋆₂).
@@ -100,7 +101,7 @@
 //! any 2-complex (pixels, surfels, triangles); [`digital::features`] delineates the sharp
 //! features of a voxel set from its integral-invariant normals; [`mesh::denoise_mesh`],
 //! [`mesh::segment_mesh`] and [`mesh::inpaint_mesh`] denoise, segment and inpaint triangle
-//! meshes through their face normals (seed 002's loop).
+//! meshes through their face normals (Bonneel, Coeurjolly, Gueth, Lachaud 2018's loop).
 
 #![warn(missing_docs)]
 

@@ -1,7 +1,7 @@
 //! Ambrosio–Tortorelli on triangle meshes: denoising, segmentation and inpainting of the
-//! face normals (seed 002, "Mesh denoising" to "Mesh inpainting").
+//! face normals (Bonneel, Coeurjolly, Gueth, Lachaud 2018: denoising, segmentation, inpainting).
 //!
-//! **Denoising** ([`denoise_mesh`]), the seed's loop: from positions x⁽⁰⁾, k = 0,
+//! **Denoising** ([`denoise_mesh`]), Bonneel et al.'s loop: from positions x⁽⁰⁾, k = 0,
 //! 1. g = the unit face normals of x⁽ᵏ⁾, Hodge stars from x⁽ᵏ⁾;
 //! 2. AT^{2,0} on g as 3-channel data ([`crate::surfaces::regularize_face_field`]): u a
 //!    piecewise smooth normal field, v per vertex low along the sharp edges;
@@ -34,7 +34,7 @@
 //! zero on the diagonal of a square split in two right triangles and negative where the two
 //! opposite angles sum past 180°, as they do all over a noisy mesh; so the default is the
 //! barycentric dual ([`MeshDual::Barycentric`]: ⋆₁(e) = Σₜ 2|t|/(3|e|²) > 0, ⋆₂ = 1/|t|), and
-//! [`MeshDual::Circumcentric`] (the seed's choice) is checked and refused with
+//! [`MeshDual::Circumcentric`] (Bonneel et al.'s choice) is checked and refused with
 //! [`PhaseFieldError::NonPositiveStar`] naming the first bad edge.
 //!
 //! **Segmentation** ([`segment_mesh`]): v (per vertex, averaged on edges) as the merge
@@ -82,7 +82,7 @@ pub enum MeshDual {
     /// Barycentric dual: every star positive, on any mesh. The default.
     #[default]
     Barycentric,
-    /// Circumcentric dual (seed 002's): refused where an interior ⋆₁ is not positive.
+    /// Circumcentric dual (Bonneel et al. 2018's): refused where an interior ⋆₁ is not positive.
     Circumcentric,
 }
 
@@ -644,7 +644,7 @@ fn restore(
     })
 }
 
-/// Denoises a triangle mesh by the seed's loop (module documentation): only positions move.
+/// Denoises a triangle mesh by Bonneel et al.'s loop (module documentation): only positions move.
 ///
 /// # Errors
 /// [`PhaseFieldError::NotTriangle`], [`PhaseFieldError::DegenerateFace`],

@@ -1,7 +1,7 @@
 //! Ambrosio–Tortorelli on the faces of any 2-complex: the common step of feature delineation
 //! on digital surfaces ([`crate::digital`]) and of mesh denoising, segmentation and inpainting
-//! ([`crate::mesh`]) — seed 002, "Feature delineation on digital surfaces" to "Mesh
-//! inpainting".
+//! ([`crate::mesh`]) — Coeurjolly, Foare, Gueth, Lachaud 2016 (digital surfaces) and
+//! Bonneel, Coeurjolly, Gueth, Lachaud 2018 (meshes).
 //!
 //! The data is a field given as a *density* per 2-cell (a value per face such as a normal
 //! vector, one channel per component). AT^{2,0} wants primal 2-forms, whose value on a face is

@@ -188,9 +188,9 @@ pub fn builtin() -> (Image, Image) {
 /// The side of the built-in image.
 pub const BUILTIN_SIZE: usize = 192;
 
-/// The classical crack-tip inpainting problem (seed 002, after Pock, Cremers, Bischof and
-/// Chambolle 2009): g = ½ + ½·√(r/R)·sin(θ/2) in polar coordinates about the image centre
-/// (R the largest r), discontinuous across the crack θ = π (the left half of the middle
+/// The classical crack-tip inpainting problem (Foare, Lachaud, Talbot 2017, after Pock, Cremers,
+/// Bischof and Chambolle 2009): g = ½ + ½·√(r/R)·sin(θ/2) in polar coordinates about the image
+/// centre (R the largest r), discontinuous across the crack θ = π (the left half of the middle
 /// row) and smooth elsewhere; the mask is unknown (0) on the disk of radius n/4 about the
 /// crack tip. Returns `(g, mask)`, `n × n` grey.
 pub fn crack_tip(n: usize) -> (Image, Image) {

@@ -34,7 +34,8 @@
 //! dense stages run in checked `i64` and fall back to big integers on overflow; the sparse
 //! stages and the output chains are `i64`, [`TopologyError::Overflow`] if they overflow.
 //!
-//! References: seed 000 ("Simplicial Homology and Cohomology Group"; X. Gu), and the
+//! References: X. Gu, "Differential Geometry for Mesh Generation II: Cross Field Construction"
+//! (lecture notes, 2024; "Simplicial Homology and Cohomology Group"), and the
 //! classical Smith normal form computation of homology with transformation matrices
 //! (Munkres, *Elements of Algebraic Topology*, §11).
 

@@ -1,4 +1,4 @@
-//! Cohomology by slicing (seed 000, "Algorithm for H¹(M, R)"), periods of 1-forms along
+//! Cohomology by slicing (Gu 2024, "Algorithm for H¹(M, R)"), periods of 1-forms along
 //! edge loops, the period matrix and the dual cohomology basis.
 //!
 //! # The slicing form of a loop
@@ -438,7 +438,7 @@ pub fn slicing_form(mesh: &SurfaceMesh, cycle: &EdgePath) -> Result<Vec<f64>, To
     slicing_form_edges(mesh, &cycle.vertices, &cycle.edges)
 }
 
-/// A basis of H¹(M; R) by slicing along a basis of H₁ (seed 000, "Algorithm for
+/// A basis of H¹(M; R) by slicing along a basis of H₁ (Gu 2024, "Algorithm for
 /// H¹(M, R)"), with its period matrix.
 #[derive(Clone, Debug)]
 pub struct CohomologyBasis {
@@ -491,7 +491,7 @@ pub fn cohomology_basis(mesh: &SurfaceMesh) -> Result<CohomologyBasis, TopologyE
 }
 
 /// The dual basis ω̃ⱼ = Σₖ ωₖ (P⁻¹)ₖⱼ of closed forms ωₖ on loops γᵢ, Pᵢₖ = ∫_{γᵢ} ωₖ: then
-/// ∫_{γᵢ} ω̃ⱼ = δᵢⱼ (the dual cohomology basis of seed 000).
+/// ∫_{γᵢ} ω̃ⱼ = δᵢⱼ (the dual cohomology basis of Gu 2024).
 ///
 /// # Errors
 /// [`TopologyError::SingularMatrix`] if P is singular; as [`period_matrix`] and

@@ -1,5 +1,5 @@
 //! Cut graphs and cut meshes: the edges along which a surface is cut open into a topological
-//! disk (seed 000, the cut-graph construction from the tree-cotree decomposition), and the
+//! disk (Gu 2024, the cut-graph construction from the tree-cotree decomposition), and the
 //! surface cut open along them, with vertices duplicated along the cut.
 
 use crate::TopologyError;
@@ -49,7 +49,7 @@ impl CutGraph {
 
 /// The cut graph of a surface: edges that cut every component into a topological disk.
 ///
-/// **Construction** (tree-cotree, Eppstein 2003; seed 000): take the breadth-first
+/// **Construction** (tree-cotree, Eppstein 2003; Gu 2024): take the breadth-first
 /// [`tree_cotree`] and a spanning tree C′ of the faces over *interior* edges that contains
 /// every interior edge of the cotree C (on a closed component C′ = C; with boundary, C minus
 /// its edges to the boundary node is completed by non-tree and then tree edges). Cutting

@@ -10,7 +10,7 @@
 //! closed component it has none. Counting, |L| = E − (V − 1) − (F − 1) = 2 − χ on a closed
 //! component and E − (V − 1) − F = 1 − χ on a component with boundary, i.e. 2g on a closed
 //! orientable genus-g surface, 2g + b − 1 with b boundary loops, and b₁(Z/2) = 2 − χ on a
-//! closed non-orientable one (seed 000, "Simplicial Homology and Cohomology Group"). Each
+//! closed non-orientable one (Gu 2024, "Simplicial Homology and Cohomology Group"). Each
 //! leftover edge e = \[a, b\] closes one loop: e followed by the tree path back from b to a.
 //! These loops form a basis of H₁(M; Z) on orientable surfaces and on surfaces with boundary,
 //! and a basis of H₁(M; Z/2) on every surface (on a non-orientable closed surface they also

@@ -1,6 +1,6 @@
 //! Bases of harmonic 1-forms: d₁h = 0 and δh = 0 (d₀ᵀ⋆₁h = 0 at every vertex).
 //!
-//! Two constructions (seed 000, "Hodge Decomposition" and "Algorithm for Random Harmonic
+//! Two constructions (Gu 2024, "Hodge Decomposition" and "Algorithm for Random Harmonic
 //! One-form"):
 //!
 //! * [`harmonic_representatives`]: each cohomology class \[ω\] of a *closed* 1-form has exactly
@@ -156,7 +156,7 @@ where
 /// The relative size below which a Gram–Schmidt remainder counts as dependent.
 const INDEPENDENCE_TOLERANCE: f64 = 1e-6;
 
-/// A ⋆₁-orthonormal basis of the `dimension` harmonic 1-forms, by the seed's random
+/// A ⋆₁-orthonormal basis of the `dimension` harmonic 1-forms, by Gu's (2024) random
 /// algorithm: ω with independent uniform values in [−1, 1) on the edges ([`SplitMix64`]
 /// seeded with `seed`), h = ω − dη − δΩ ([`HodgeSolver`]), Gram–Schmidt (twice, for
 /// stability) against the forms found so far, kept when the remainder's ⋆₁-norm exceeds

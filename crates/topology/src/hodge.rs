@@ -1,5 +1,5 @@
-//! The Hodge decomposition of primal 1-forms, ω = dη + δΩ + h (seed 000, "Hodge
-//! Decomposition", equations (6)–(9); seed 001, "Helmholtz–Hodge decomposition").
+//! The Hodge decomposition of primal 1-forms, ω = dη + δΩ + h (Gu 2024, "Hodge
+//! Decomposition", equations (6)–(9); MIT DEC lecture 2019, "Helmholtz–Hodge decomposition").
 //!
 //! Everything is written against a [`Calculus`] of any dimension n ≥ 2 (triangle and polygon
 //! surfaces, pixel grids, tetrahedral meshes), with the inner product ⟨α, β⟩ = αᵀ⋆₁β of the
@@ -10,7 +10,7 @@
 //! * **Exact part.** dη is the ⋆₁-orthogonal projection of ω onto im d₀:
 //!   `d₀ᵀ ⋆₁ d₀ η = d₀ᵀ ⋆₁ ω` (seed equation (8), the cotangent Laplacian on the left). The
 //!   matrix is the bare Laplacian of the calculus, with no boundary term: at a boundary vertex
-//!   the equation is the seed's equation (9), the natural (Neumann) condition
+//!   the equation is Gu's (2024) equation (9), the natural (Neumann) condition
 //!   ∂η/∂n = ω(n). Its kernel is the constants on each connected component; one vertex per
 //!   component is pinned (η = 0 there, [`DirichletSystem`]), which solves the singular system
 //!   exactly because every component's equations sum to zero (1ᵀd₀ᵀ = (d₀1)ᵀ = 0), and η is

@@ -1,4 +1,4 @@
-//! Conjugate harmonic forms, holomorphic 1-forms and the Riemann period matrix (seed 000,
+//! Conjugate harmonic forms, holomorphic 1-forms and the Riemann period matrix (Gu 2024,
 //! "Holomorphic 1-form Basis", equations (12)–(13)).
 //!
 //! # Conjugation
@@ -77,7 +77,7 @@ impl HolomorphicBasis {
 }
 
 /// The conjugates of a basis of harmonic 1-forms on a surface and the holomorphic basis
-/// φᵢ = ωᵢ + √−1 ⋆ωᵢ (seed 000, (12)–(13); see the [module documentation](self)).
+/// φᵢ = ωᵢ + √−1 ⋆ωᵢ (Gu 2024, (12)–(13); see the [module documentation](self)).
 ///
 /// # Errors
 /// [`TopologyError::SingularMatrix`] if the wedge matrix W is singular (the forms are not a

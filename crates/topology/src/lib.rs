@@ -29,7 +29,8 @@
 //! cohomology by slicing with the period matrix and the dual basis
 //! ([`cohomology`](mod@cohomology)); on any calculus: the Hodge decomposition
 //! ω = dη + δΩ + h ([`hodge`]), harmonic bases ([`harmonic`]) and holomorphic forms with the
-//! Riemann period matrix ([`holomorphic`]) — seed 000 and the Helmholtz–Hodge part of seed 001.
+//! Riemann period matrix ([`holomorphic`]) — Gu 2024 and the Helmholtz–Hodge part of the
+//! MIT DEC lecture 2019.
 //!
 //! ```
 //! use stokes_complex::generators;

@@ -51,7 +51,7 @@
 //! H the orthonormal harmonic basis (columns hⱼ) and Γ the cycles, the pairing matrix
 //! P = HᵀΓ (bₖ × bₖ) is invertible exactly when the cycles are a basis of Hₖ(C; R), and
 //! Ω = H P⁻ᵀ. The pairing of a cocycle with a cycle depends only on their classes, so ωⱼ is
-//! the basis of Hᵏ(C; R) dual to the classes \[γᵢ\] (seed 000, "Simplicial Homology and
+//! the basis of Hᵏ(C; R) dual to the classes \[γᵢ\] (Gu 2024, "Simplicial Homology and
 //! Cohomology Group": the de Rham / Kronecker pairing).
 //!
 //! ```
