@@ -478,7 +478,7 @@ mod tests {
                 ..
             })
         ));
-        // finite values whose scaled product overflows (inf + -inf would make NaN curvature)
+        // finite values whose product with the scale overflows: the item is named
         assert!(matches!(
             vertex_reals("0:1.5e308,1:-1.5e308", "cones", h),
             Err(ListError::ValueNotFinite { item: 1, .. })
