@@ -72,37 +72,42 @@ impl HomologyBasis {
     /// The homology groups these generators span: bₖ = the number of free generators of
     /// degree k, and the orders of the torsion ones (equal to [`homology`](crate::homology)).
     pub fn homology(&self) -> Homology {
-        Homology {
-            betti: self
-                .generators
-                .iter()
-                .map(|g| g.iter().filter(|x| x.order == 0).count())
-                .collect(),
-            torsion: self
-                .generators
-                .iter()
-                .map(|g| g.iter().filter(|x| x.order > 0).map(|x| x.order).collect())
-                .collect(),
-        }
+        let (betti, torsion) = graded_orders(&self.generators, |g| g.order);
+        Homology { betti, torsion }
     }
 
     /// The free generators of degree k (an empty iterator beyond the dimension).
     pub fn free(&self, k: usize) -> impl Iterator<Item = &HomologyGenerator> {
-        self.generators
-            .get(k)
-            .into_iter()
-            .flatten()
-            .filter(|g| g.order == 0)
+        of_degree(&self.generators, k).filter(|g| g.order == 0)
     }
 
     /// The torsion generators of degree k (an empty iterator beyond the dimension).
     pub fn torsion(&self, k: usize) -> impl Iterator<Item = &HomologyGenerator> {
-        self.generators
-            .get(k)
-            .into_iter()
-            .flatten()
-            .filter(|g| g.order > 0)
+        of_degree(&self.generators, k).filter(|g| g.order > 0)
     }
+}
+
+/// The generators of degree k of a graded list (none beyond its length).
+pub(crate) fn of_degree<G>(generators: &[Vec<G>], k: usize) -> impl Iterator<Item = &G> {
+    generators.get(k).into_iter().flatten()
+}
+
+/// The group a graded list of generators spans, degree by degree: the number of free ones
+/// (order 0) and the orders of the torsion ones, in list order. Shared by homology and
+/// cohomology bases.
+pub(crate) fn graded_orders<G>(
+    generators: &[Vec<G>],
+    order: impl Fn(&G) -> u64,
+) -> (Vec<usize>, Vec<Vec<u64>>) {
+    let betti = generators
+        .iter()
+        .map(|g| g.iter().filter(|x| order(x) == 0).count())
+        .collect();
+    let torsion = generators
+        .iter()
+        .map(|g| g.iter().map(&order).filter(|&o| o > 0).collect())
+        .collect();
+    (betti, torsion)
 }
 
 /// Integer cycles generating Hₖ(C; Z) in every degree k = 0..=dim: one per free summand

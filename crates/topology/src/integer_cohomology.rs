@@ -25,7 +25,7 @@
 //! Construction* (2024) use these simplicial cohomology groups on meshes.
 
 use crate::chain_complex::{ChainComplex, Cochains};
-use crate::chains::{SparseChain, generators_of};
+use crate::chains::{SparseChain, generators_of, graded_orders, of_degree};
 use crate::{TopologyError, differential_forms, homology_of};
 use stokes_complex::CellComplex;
 
@@ -61,36 +61,18 @@ pub struct CohomologyBasis {
 impl CohomologyBasis {
     /// The groups these generators span (equal to [`cohomology`]).
     pub fn cohomology(&self) -> Cohomology {
-        Cohomology {
-            betti: self
-                .generators
-                .iter()
-                .map(|g| g.iter().filter(|x| x.order == 0).count())
-                .collect(),
-            torsion: self
-                .generators
-                .iter()
-                .map(|g| g.iter().filter(|x| x.order > 0).map(|x| x.order).collect())
-                .collect(),
-        }
+        let (betti, torsion) = graded_orders(&self.generators, |g| g.order);
+        Cohomology { betti, torsion }
     }
 
     /// The free generators of degree k (none beyond the dimension).
     pub fn free(&self, k: usize) -> impl Iterator<Item = &CohomologyGenerator> {
-        self.generators
-            .get(k)
-            .into_iter()
-            .flatten()
-            .filter(|g| g.order == 0)
+        of_degree(&self.generators, k).filter(|g| g.order == 0)
     }
 
     /// The torsion generators of degree k (none beyond the dimension).
     pub fn torsion(&self, k: usize) -> impl Iterator<Item = &CohomologyGenerator> {
-        self.generators
-            .get(k)
-            .into_iter()
-            .flatten()
-            .filter(|g| g.order > 0)
+        of_degree(&self.generators, k).filter(|g| g.order > 0)
     }
 }
 
