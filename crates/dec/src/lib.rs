@@ -12,7 +12,9 @@
 //! faer's sparse Cholesky, reusing the symbolic analysis; [`cotan`] assembles the cotangent
 //! Laplacian of a triangle mesh straight from an index list. [`Weighted`] is the power
 //! (orthogonal) dual of vertex weights; [`intrinsic`] flips a surface to its intrinsic
-//! Delaunay triangulation (optionally mollified) for robust Laplacians on bad meshes.
+//! Delaunay triangulation (optionally mollified) for robust Laplacians on bad meshes;
+//! [`Hot`] optimises the weights of the power dual ([`hot`]: HOT's ⋆₂ star energy plus a
+//! penalty on negative ⋆₁, Mullen et al. 2011).
 //! The algebra: [`Calculus::wedge`] (Hirani's primal wedge, exact Leibniz rule),
 //! [`whitney`] forms (♯, ♭, Galerkin mass matrices), and [`Calculus::lie_derivative1`]
 //! with the interior products on embedded surfaces.
@@ -92,6 +94,7 @@ mod dual;
 mod error;
 mod form;
 mod geometry;
+pub mod hot;
 pub mod intrinsic;
 pub mod lie;
 mod matrix;
@@ -114,6 +117,7 @@ pub use dual::{
 pub use error::DecError;
 pub use form::{Dual0, Dual1, Dual2, Dual3, Form, Primal0, Primal1, Primal2, Primal3};
 pub use geometry::{Geometry, Intrinsic, LocalSimplex, local_simplex};
+pub use hot::{Hot, HotOptions, HotReport};
 pub use intrinsic::{IntrinsicLaplacian, IntrinsicTriangulation, intrinsic_delaunay_laplacian};
 pub use matrix::Matrix;
 pub use named::{CellIndex, FORM_OPERATOR_NAMES, NamedOperator, OPERATOR_NAMES};

@@ -224,9 +224,24 @@ fn unsupported(g: &dyn Geometry) -> DecError {
     }
 }
 
-/// The triangle-mesh fast path: de Goes et al.'s closed forms for `h_ij` and `d_ij`.
-fn triangle_weighted(g: &dyn Geometry, w: &[f64]) -> Result<Volumes, DecError> {
-    let (nv, ne, nf) = (g.num_cells(0), g.num_cells(1), g.num_cells(2));
+/// One triangle of a triangle mesh as the weighted-dual formulas see it: its corners, the
+/// edge opposite each corner, the lengths of those edges, its area and the cotangents of its
+/// interior angles (corner `c` has angle θ_c, opposite edge `opp[c]` of length `l[c]`).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Corners {
+    pub(crate) vtx: [usize; 3],
+    pub(crate) opp: [usize; 3],
+    pub(crate) l: [f64; 3],
+    pub(crate) area: f64,
+    pub(crate) cot: [f64; 3],
+}
+
+/// The [`Corners`] of every triangle of `g` from its edge lengths (Heron's area in its stable
+/// form, cot θ_c = (l_a² + l_b² − l_c²)/(4|t|)). Errors name the triangle: not a triangle
+/// ([`DecError::Unsupported`] for the dual called `dual`), or lengths that violate the triangle
+/// inequality ([`DecError::InvalidMetric`]).
+pub(crate) fn triangle_corners(g: &dyn Geometry, dual: &str) -> Result<Vec<Corners>, DecError> {
+    let (ne, nf) = (g.num_cells(1), g.num_cells(2));
     let d1 = g.boundary(1)?;
     let d2 = g.boundary(2)?;
     let len: Vec<f64> = (0..ne).map(|e| g.edge_length(e)).collect();
@@ -236,11 +251,9 @@ fn triangle_weighted(g: &dyn Geometry, w: &[f64]) -> Result<Volumes, DecError> {
         let b = it.next().map_or(usize::MAX, |x| x.0);
         [a, b]
     };
-    let mut area = vec![0.0; nf];
-    let mut dual0 = vec![0.0; nv];
-    let mut dual1 = vec![0.0; ne];
+    let mut out = Vec::with_capacity(nf);
     for t in 0..nf {
-        let es = triangle_edges(d2, t, "weighted")?;
+        let es = triangle_edges(d2, t, dual)?;
         // vertices vtx[c] and the edge opp[c] opposite each
         let [a, b] = ends(es[0]);
         let [p, q] = ends(es[1]);
@@ -257,15 +270,42 @@ fn triangle_weighted(g: &dyn Geometry, w: &[f64]) -> Result<Volumes, DecError> {
             return Err(DecError::InvalidMetric { simplex: t, dim: 2 });
         }
         let l = [len[opp[0]], len[opp[1]], len[opp[2]]];
-        let at = heron_area(l).ok_or(DecError::InvalidMetric { simplex: t, dim: 2 })?;
-        area[t] = at;
+        let area = heron_area(l).ok_or(DecError::InvalidMetric { simplex: t, dim: 2 })?;
         let l2 = [l[0] * l[0], l[1] * l[1], l[2] * l[2]];
-        let wt = [w[vtx[0]], w[vtx[1]], w[vtx[2]]];
         let mut cot = [0.0; 3];
         for i in 0..3 {
             let (j, k) = ((i + 1) % 3, (i + 2) % 3);
-            cot[i] = (l2[j] + l2[k] - l2[i]) / (4.0 * at);
+            cot[i] = (l2[j] + l2[k] - l2[i]) / (4.0 * area);
         }
+        out.push(Corners {
+            vtx,
+            opp,
+            l,
+            area,
+            cot,
+        });
+    }
+    Ok(out)
+}
+
+/// The triangle-mesh fast path: de Goes et al.'s closed forms for `h_ij` and `d_ij`.
+fn triangle_weighted(g: &dyn Geometry, w: &[f64]) -> Result<Volumes, DecError> {
+    let (nv, ne, nf) = (g.num_cells(0), g.num_cells(1), g.num_cells(2));
+    let len: Vec<f64> = (0..ne).map(|e| g.edge_length(e)).collect();
+    let mut area = vec![0.0; nf];
+    let mut dual0 = vec![0.0; nv];
+    let mut dual1 = vec![0.0; ne];
+    for (t, tri) in triangle_corners(g, "weighted")?.into_iter().enumerate() {
+        let Corners {
+            vtx,
+            opp,
+            l,
+            area: at,
+            cot,
+        } = tri;
+        area[t] = at;
+        let l2 = [l[0] * l[0], l[1] * l[1], l[2] * l[2]];
+        let wt = [w[vtx[0]], w[vtx[1]], w[vtx[2]]];
         // h[k]: signed distance from the weighted circumcentre to the edge opposite corner k
         let mut h = [0.0; 3];
         for k in 0..3 {
