@@ -84,6 +84,7 @@ enum Command {
         Example: stokes operator --builtin sphere --op mass --dual mixed --out M.mtx\n\
         Example: stokes operator --mesh bad.obj --op laplacian --dual intrinsic-delaunay --mollify 1e-5 --out L.mtx\n\
         Example: stokes operator --mesh m.obj --op star1 --dual weighted --weights w.txt --out S.mtx\n\
+        Example: stokes operator --mesh m.obj --op star1 --dual hot --out S.mtx\n\
         Example: stokes operator --builtin sphere --op laplacian --format petsc --out L.petsc\n\
         Example: stokes operator --list"
     )]

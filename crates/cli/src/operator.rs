@@ -9,6 +9,7 @@ use stokes_complex::{CellComplex, Embedded, PolygonComplex, SurfaceMesh};
 use stokes_dec::{
     Barycentric, Calculus, CellIndex, Circumcentric, Dim2, Dim3, Dimension, FORM_OPERATOR_NAMES,
     Geometry, IntrinsicTriangulation, MixedVoronoi, OPERATOR_NAMES, Weighted,
+    hot::{HotOptions, optimise_weights},
 };
 
 /// The dual structure to build stars from.
@@ -26,6 +27,10 @@ pub enum DualChoice {
     /// lengths only); only the vertex-indexed operators: laplacian, mass, star0, star0-inv,
     /// hodge-laplacian0.
     IntrinsicDelaunay,
+    /// Hodge-optimised power dual (Mullen et al. 2011): vertex weights optimised from the
+    /// mesh for HOT's ⋆₂ energy plus an exact penalty on ⋆₁ below 0.01, the Laplacian kept
+    /// semidefinite; triangle surfaces.
+    Hot,
 }
 
 /// The operators `--dual intrinsic-delaunay` provides: those indexed by vertices only (the
@@ -200,6 +205,39 @@ fn dispatch<G: Geometry, N: Dimension>(g: G, a: &OperatorArgs, op: &str) -> crat
         }
         DualChoice::IntrinsicDelaunay => {
             return Err("--dual intrinsic-delaunay needs a triangle surface mesh".into());
+        }
+        DualChoice::Hot => {
+            if g.dim() != 2 || g.cell_shape() != stokes_complex::CellShape::Simplex {
+                return Err("--dual hot needs a triangle surface mesh".into());
+            }
+            let start = std::time::Instant::now();
+            let r = optimise_weights(&g, &HotOptions::default())?;
+            let seconds = start.elapsed().as_secs_f64();
+            if !a.json {
+                crate::note!(
+                    "Hodge-optimised weights: negative ⋆₁ entries {} → {}, {} Newton steps{}{}, {seconds:.2} s",
+                    r.negative_before,
+                    r.negative_after,
+                    r.iterations,
+                    if r.converged { "" } else { " (not converged)" },
+                    if r.circumcircle_bound {
+                        ", circumcircle bound"
+                    } else {
+                        ""
+                    }
+                );
+            }
+            let extra = json!({ "hot": {
+                "negative_star1_before": r.negative_before,
+                "negative_star1_after": r.negative_after,
+                "min_star1": r.min_star1,
+                "iterations": r.iterations,
+                "converged": r.converged,
+                "circumcircle_bound": r.circumcircle_bound,
+                "seconds": seconds,
+            }});
+            let calc: Calculus<G, N> = Calculus::with_dual(g, r.dual())?;
+            return write_operator(&calc, a, op, extra);
         }
     };
     write_operator(&calc, a, op, json!({}))

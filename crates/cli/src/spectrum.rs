@@ -12,7 +12,7 @@ use stokes_complex::{Embedded, Image, PolygonComplex};
 use stokes_dec::spectrum::{EigenOptions, EigenPairs, MassMatrix, smallest_eigenpairs};
 use stokes_dec::{
     Barycentric, Calculus, Circumcentric, D0, D1, DecError, Dim2, Dim3, Dimension, Form, Geometry,
-    InDim, MixedVoronoi, Primal,
+    Hot, InDim, MixedVoronoi, Primal,
 };
 
 /// Arguments of `stokes spectrum`.
@@ -199,6 +199,11 @@ where
                 let (l, m) = Calculus::<_, N>::with_dual(&g, Barycentric)?.hodge_pencil::<D0>()?;
                 (l, m, "barycentric")
             }
+            Some(DualChoice::Hot) => {
+                let (l, m) =
+                    Calculus::<_, N>::with_dual(&g, Hot::default())?.hodge_pencil::<D0>()?;
+                (l, m, "hot")
+            }
             choice => {
                 let circ = Calculus::<_, N>::with_dual(&g, Circumcentric)?;
                 let mixed = Calculus::<_, N>::with_dual(&g, MixedVoronoi)?;
@@ -261,6 +266,7 @@ where
     };
     match a.dual {
         Some(DualChoice::Barycentric) => run(&Calculus::with_dual(&g, Barycentric)?, "barycentric"),
+        Some(DualChoice::Hot) => run(&Calculus::with_dual(&g, Hot::default())?, "hot"),
         _ => run(&Calculus::with_dual(&g, Circumcentric)?, "circumcentric"),
     }
 }

@@ -362,9 +362,11 @@ pub struct HotReport {
     /// Whether the second solve, with every weighted circumcentre bounded to κ R_t of its
     /// circumcentre, was needed (the first left negative entries of ⋆₁).
     pub circumcircle_bound: bool,
-    /// The entries of ⋆₁ below 0 at zero weights (the circumcentric dual).
+    /// The negative entries of ⋆₁ at zero weights (the circumcentric dual): those below
+    /// −10⁻⁹ max|⋆₁(0)| ([`negative_floor`]), so that the round-off zeros of cocircular
+    /// quadrilaterals (cot α + cot β = 0 exactly) do not count.
     pub negative_before: usize,
-    /// The entries of ⋆₁ below 0 at the optimised weights.
+    /// The negative entries of ⋆₁ at the optimised weights (below the same floor).
     pub negative_after: usize,
     /// The smallest entry of ⋆₁ before and after.
     pub min_star1: [f64; 2],
@@ -571,6 +573,13 @@ fn problem<'a>(
     })
 }
 
+/// The threshold below which an entry of ⋆₁ counts as negative in a [`HotReport`]:
+/// `−10⁻⁹ · max |star1|` for the circumcentric ⋆₁ `star1` (round-off zeros, as on
+/// cocircular quadrilaterals, and the interior-point method's tolerance stay above it).
+pub fn negative_floor(star1: &[f64]) -> f64 {
+    -1e-9 * star1.iter().fold(0.0f64, |m, x| m.max(x.abs()))
+}
+
 /// For each vertex its index among the unknowns, `None` for the smallest vertex of each
 /// connected component (vertices joined by triangles), whose weight stays 0.
 fn free_vertices(tris: &[Corners], nv: usize) -> Vec<Option<usize>> {
@@ -651,10 +660,11 @@ pub fn optimise_weights(g: &dyn Geometry, opts: &HotOptions) -> Result<HotReport
     let tris = corners(g)?;
     let nv = g.num_cells(0);
     let mut problem = problem(g, &tris, opts)?;
-    let negatives = |s: &[f64]| s.iter().filter(|&&x| x < 0.0).count();
     let min = |s: &[f64]| s.iter().copied().fold(f64::INFINITY, f64::min);
     let zero = vec![0.0; nv];
     let s0 = problem.star1_at(&zero);
+    let floor = negative_floor(&s0);
+    let negatives = |s: &[f64]| s.iter().filter(|&&x| x < floor).count();
     let t0 = problem.objective(&zero);
     let f0: f64 = t0.iter().sum();
     // first without the circumcircle bound: if ⋆₁ ≥ 0 comes out, L is semidefinite anyway

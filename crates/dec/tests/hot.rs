@@ -5,7 +5,9 @@
 
 use std::f64::consts::TAU;
 use stokes_complex::{CellComplex, Embedded, SurfaceMesh, generators};
-use stokes_dec::hot::{HotOptions, objective, optimise_weights, star1_affine, star2_energy};
+use stokes_dec::hot::{
+    HotOptions, negative_floor, objective, optimise_weights, star1_affine, star2_energy,
+};
 use stokes_dec::solve::PoissonSolver;
 use stokes_dec::*;
 
@@ -468,4 +470,17 @@ fn bad_input_is_a_typed_error() {
             .star::<D1>(),
         Err(DecError::LengthMismatch { .. })
     ));
+}
+
+#[test]
+fn round_off_zeros_are_not_negative() {
+    // the polar disk's ring quadrilaterals are cocircular: cot α + cot β = 0 up to round-off
+    let disk = generators::disk(8, 24).unwrap();
+    let s = star1_affine(&disk).unwrap();
+    let tiny = s.base().iter().filter(|&&x| x < 0.0).count();
+    assert!(tiny > 50, "{tiny}");
+    assert!(s.base().iter().all(|&x| x > negative_floor(s.base())));
+    let r = optimise_weights(&disk, &HotOptions::default()).unwrap();
+    assert_eq!((r.negative_before, r.negative_after), (0, 0));
+    assert!(!r.circumcircle_bound);
 }
