@@ -28,6 +28,8 @@ use stokes_phasefield::segment::{self, SegmentOptions};
 use stokes_phasefield::synthetic;
 use stokes_topology::harmonic::harmonic_basis_from_cohomology;
 
+mod helmholtz;
+
 /// Arguments of `stokes gallery`.
 #[derive(Args, Debug)]
 pub struct GalleryArgs {
@@ -102,7 +104,7 @@ impl Gallery {
 }
 
 /// The number of progress steps.
-const STEPS: usize = 7;
+const STEPS: usize = 8;
 
 /// Runs the command.
 pub fn run(a: &GalleryArgs) -> crate::CliResult<()> {
@@ -117,6 +119,7 @@ pub fn run(a: &GalleryArgs) -> crate::CliResult<()> {
     shapes(&mut g)?;
     generators_picture(&mut g)?;
     harmonic_picture(&mut g)?;
+    helmholtz::pictures(&mut g)?;
     cross_fields(&mut g)?;
     ricci(&mut g)?;
     poisson(&mut g)?;
@@ -429,46 +432,7 @@ fn harmonic_picture(g: &mut Gallery) -> crate::CliResult<()> {
             .iter()
             .map(|&m| viridis(if hi > 0.0 { m / hi } else { 0.0 }))
             .collect();
-        let mut marks = Vec::new();
-        for f in 0..s.num_cells(2) {
-            if hi <= 0.0 {
-                break;
-            }
-            let c = centroid(&s, f);
-            // an arrow of 1.6 face diameters at the largest |h|, centred on the face
-            let l = 1.6 * face_area(&s, f).sqrt() / hi;
-            let d = sharp[f].map(|x| 0.5 * l * x);
-            let (tail, tip) = (
-                [c[0] - d[0], c[1] - d[1], c[2] - d[2]],
-                [c[0] + d[0], c[1] + d[1], c[2] + d[2]],
-            );
-            let width = if g.small { 1.0 } else { 1.5 };
-            let dark = [0.05, 0.05, 0.05];
-            marks.push(Mark::Segment {
-                a: tail,
-                b: tip,
-                color: dark,
-                width,
-            });
-            // the head: two strokes back from the tip at ±30°, in the face's plane
-            let n = face_normal(&s, f);
-            let side = [
-                n[1] * d[2] - n[2] * d[1],
-                n[2] * d[0] - n[0] * d[2],
-                n[0] * d[1] - n[1] * d[0],
-            ];
-            for sign in [-1.0, 1.0] {
-                let back: [f64; 3] = std::array::from_fn(|k| {
-                    tip[k] - 0.5 * d[k] * 0.87 + sign * 0.5 * 0.5 * side[k]
-                });
-                marks.push(Mark::Segment {
-                    a: tip,
-                    b: back,
-                    color: dark,
-                    width,
-                });
-            }
-        }
+        let marks = arrow_marks(&s, &sharp, hi, g.small);
         panels.push(crop(
             &render_marked(&mesh, Some(&colors), &style, &marks),
             12,
@@ -478,6 +442,51 @@ fn harmonic_picture(g: &mut Gallery) -> crate::CliResult<()> {
         return Err("the torus has no harmonic 1-forms: the basis is empty".into());
     }
     g.png("harmonic-torus.png", &hstack(&panels)?)
+}
+
+/// One arrow per face for a per-face tangent field: 1.6 face diameters long at the magnitude
+/// `hi` (shorter in proportion), centred on the centroid, with a two-stroke head in the face's
+/// plane; none when `hi` is not positive.
+fn arrow_marks(s: &Embedded<SurfaceMesh>, field: &[[f64; 3]], hi: f64, small: bool) -> Vec<Mark> {
+    let mut marks = Vec::new();
+    if !(hi > 0.0) {
+        return marks;
+    }
+    let width = if small { 1.0 } else { 1.5 };
+    let dark = [0.05, 0.05, 0.05];
+    for f in 0..s.num_cells(2) {
+        let c = centroid(s, f);
+        let l = 1.6 * face_area(s, f).sqrt() / hi;
+        let d = field[f].map(|x| 0.5 * l * x);
+        let (tail, tip) = (
+            [c[0] - d[0], c[1] - d[1], c[2] - d[2]],
+            [c[0] + d[0], c[1] + d[1], c[2] + d[2]],
+        );
+        marks.push(Mark::Segment {
+            a: tail,
+            b: tip,
+            color: dark,
+            width,
+        });
+        // the head: two strokes back from the tip at ±30°, in the face's plane
+        let n = face_normal(s, f);
+        let side = [
+            n[1] * d[2] - n[2] * d[1],
+            n[2] * d[0] - n[0] * d[2],
+            n[0] * d[1] - n[1] * d[0],
+        ];
+        for sign in [-1.0, 1.0] {
+            let back: [f64; 3] =
+                std::array::from_fn(|k| tip[k] - 0.5 * d[k] * 0.87 + sign * 0.5 * 0.5 * side[k]);
+            marks.push(Mark::Segment {
+                a: tip,
+                b: back,
+                color: dark,
+                width,
+            });
+        }
+    }
+    marks
 }
 
 /// Crosses (both arm directions through the centroid) and the singular vertices as dots:

@@ -1827,6 +1827,8 @@ fn gallery_writes_every_picture_and_plot() {
         "torus-eigenfunctions.png",
         "genus2-generators.png",
         "harmonic-torus.png",
+        "helmholtz-hodge.png",
+        "helmholtz-hodge-editing.png",
         "crossfield-cube.png",
         "crossfield-smoothest.png",
         "ricci-layout.png",

@@ -195,3 +195,49 @@ fn dual_hot_removes_every_negative_entry_where_it_can_and_refuses_what_it_cannot
         assert!(!out.exists());
     }
 }
+
+#[test]
+fn the_gallery_draws_the_helmholtz_hodge_parts_and_the_edit() {
+    let dir = tmp("gallery");
+    let out = stokes(&["gallery", "--small", "--out", dir.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    for name in ["helmholtz-hodge.png", "helmholtz-hodge-editing.png"] {
+        let p = dir.join(name);
+        assert!(
+            stdout.contains(&p.display().to_string()),
+            "{name} not printed"
+        );
+        let img = stokes_complex::raster::read_image(&p).unwrap();
+        assert!(img.width() >= 48 && img.height() >= 48, "{name}");
+    }
+    // the note: orthogonality and reconstruction to rounding, and the edited periods
+    let line = err
+        .lines()
+        .find(|l| l.contains("⋆₁-orthogonality"))
+        .unwrap_or_else(|| panic!("no Helmholtz–Hodge line in {err}"));
+    let number = |after: &str| -> f64 {
+        line.split(after)
+            .nth(1)
+            .and_then(|t| t.split([',', ';', ' ']).find(|x| !x.is_empty()))
+            .and_then(|t| t.parse().ok())
+            .unwrap_or_else(|| panic!("no number after {after:?} in {line}"))
+    };
+    assert!(number("⋆₁-orthogonality ") < 1e-13, "{line}");
+    assert!(number("reconstruction ") < 1e-13, "{line}");
+    // (a′, b′) = (−0.8, 1): ∮h′ = 2π(−0.8) and 2π·0.7/√(4 − 0.49) on the two loops, in
+    // some order and orientation
+    let primed = line.split("∮h′ = (").nth(1).unwrap();
+    let mut p: Vec<f64> = primed
+        .trim_end_matches(')')
+        .split(", ")
+        .map(|x| x.parse::<f64>().unwrap().abs())
+        .collect();
+    p.sort_by(f64::total_cmp);
+    let tube = std::f64::consts::TAU * 0.7 / (4.0f64 - 0.49).sqrt();
+    assert!(
+        (p[0] - tube).abs() < 2e-3 && (p[1] - 0.8 * std::f64::consts::TAU).abs() < 2e-3,
+        "{line}"
+    );
+}
