@@ -914,7 +914,11 @@ fn interior_point(
 /// triangulations", 2011). Its stars are those of [`Weighted`] with these weights: signed,
 /// orthogonal to the primal edges, with the linear precision of every power dual on planar
 /// meshes; ⋆₁ has far fewer negative entries than the circumcentric one on irregular meshes,
-/// none where the margin is feasible and the penalty large enough. Triangle surfaces only.
+/// none where the margin is feasible and the penalty large enough, and the Laplacian
+/// d₀ᵀ⋆₁d₀ is positive semidefinite either way (the circumcircle bound of the [module
+/// documentation](self)). It is computed once per [`Calculus`](crate::Calculus), when the
+/// volumes are first needed; [`optimise_weights`] returns the report (counts, convergence),
+/// and [`HotReport::dual`] a `Hot` with those weights. Triangle surfaces only.
 ///
 /// ```
 /// use stokes_complex::{Embedded, SurfaceMesh, generators};
