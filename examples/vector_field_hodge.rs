@@ -56,35 +56,7 @@ fn staggered_torus(
     nu: usize,
     nv: usize,
 ) -> Result<Embedded<SurfaceMesh>, Box<dyn std::error::Error>> {
-    if nv % 2 != 0 || nu < 3 || nv < 4 {
-        return Err("the staggered torus needs nu ≥ 3 and an even nv ≥ 4".into());
-    }
-    let id = |i: usize, j: usize| ((j % nv) * nu + (i % nu)) as u32;
-    let mut pos = Vec::with_capacity(nu * nv);
-    for j in 0..nv {
-        for i in 0..nu {
-            let u = std::f64::consts::TAU * (i as f64 + 0.5 * (j % 2) as f64) / nu as f64;
-            let v = std::f64::consts::TAU * j as f64 / nv as f64;
-            let rho = R + RT * v.cos();
-            pos.push([rho * u.cos(), rho * u.sin(), RT * v.sin()]);
-        }
-    }
-    let mut tris = Vec::with_capacity(2 * nu * nv);
-    for j in 0..nv {
-        for i in 0..nu {
-            if j % 2 == 0 {
-                tris.push([id(i, j), id(i + 1, j), id(i, j + 1)]);
-                tris.push([id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)]);
-            } else {
-                tris.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
-                tris.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
-            }
-        }
-    }
-    Ok(Embedded::new(
-        SurfaceMesh::from_triangles(nu * nv, &tris)?,
-        pos,
-    )?)
+    Ok(stokes::complex::generators::staggered_torus(R, RT, nu, nv)?)
 }
 
 /// The nearest point of the torus and the outward normal there.

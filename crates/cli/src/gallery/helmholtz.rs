@@ -39,32 +39,7 @@ fn cross(a: V3, b: V3) -> V3 {
 
 /// The torus with every other ring shifted by half a step (all triangles acute: ⋆₁ > 0).
 fn staggered_torus(nu: usize, nv: usize) -> crate::CliResult<Embedded<SurfaceMesh>> {
-    let id = |i: usize, j: usize| ((j % nv) * nu + (i % nu)) as u32;
-    let mut pos = Vec::with_capacity(nu * nv);
-    for j in 0..nv {
-        for i in 0..nu {
-            let u = TAU * (i as f64 + 0.5 * (j % 2) as f64) / nu as f64;
-            let v = TAU * j as f64 / nv as f64;
-            let rho = R + RT * v.cos();
-            pos.push([rho * u.cos(), rho * u.sin(), RT * v.sin()]);
-        }
-    }
-    let mut tris = Vec::with_capacity(2 * nu * nv);
-    for j in 0..nv {
-        for i in 0..nu {
-            if j % 2 == 0 {
-                tris.push([id(i, j), id(i + 1, j), id(i, j + 1)]);
-                tris.push([id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)]);
-            } else {
-                tris.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
-                tris.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
-            }
-        }
-    }
-    Ok(Embedded::new(
-        SurfaceMesh::from_triangles(nu * nv, &tris)?,
-        pos,
-    )?)
+    Ok(stokes_complex::generators::staggered_torus(R, RT, nu, nv)?)
 }
 
 /// X = ∇f + n × ∇g + a∇φ + b n × ∇φ at a vertex of the torus (f = z + 0.3xy,

@@ -147,6 +147,73 @@ pub(super) fn icosphere_parts(subdivisions: u32) -> (Vec<[f64; 3]>, Vec<[u32; 3]
 }
 
 /// The largest accepted number of icosphere (and projective plane) subdivisions.
+/// The torus of revolution p(u, v) = ((major + minor cos v) cos u, (major + minor cos v) sin
+/// u, minor sin v) sampled on `n_u × n_v` rings with every other ring (odd j) shifted by half
+/// a step in u, triangulated so that no edge is a grid diagonal.
+///
+/// **Use.** For a fine enough sampling every triangle is acute, so the circumcentric ⋆₁ is
+/// positive (on the plain grid torus of [`torus`] ⋆₁ vanishes on the diagonals): the mesh to
+/// use where ⋆₁⁻¹ is needed (coexact solves, the Hodge decomposition).
+///
+/// **Numbering.** Vertex `j·n_u + i` is p(2π(i + ½(j mod 2))/n_u, 2πj/n_v); row j has the
+/// faces 2(j·n_u + i) and 2(j·n_u + i) + 1, oriented so that every normal points outward.
+///
+/// **Counts.** n₀ = n_u·n_v, n₁ = 3·n_u·n_v, n₂ = 2·n_u·n_v; χ = 0.
+///
+/// # Errors
+/// [`ComplexError::InvalidParameter`] unless 0 < minor < major (finite), n_u ≥ 3 and n_v ≥ 4
+/// is even (the shift must close up around the tube).
+pub fn staggered_torus(
+    major: f64,
+    minor: f64,
+    n_u: usize,
+    n_v: usize,
+) -> Result<Embedded<SurfaceMesh>, ComplexError> {
+    positive("major", major)?;
+    positive("minor", minor)?;
+    if minor >= major {
+        return Err(invalid(
+            "minor",
+            minor,
+            "the tube radius must be smaller than the major radius (else the torus intersects itself)",
+        ));
+    }
+    if n_u < 3 {
+        return Err(invalid("n_u", n_u, "at least 3 subdivisions are needed"));
+    }
+    if n_v < 4 || n_v % 2 != 0 {
+        return Err(invalid(
+            "n_v",
+            n_v,
+            "an even number of at least 4 rings is needed",
+        ));
+    }
+    let (nu, nv) = (n_u, n_v);
+    let id = |i: usize, j: usize| ((j % nv) * nu + (i % nu)) as u32;
+    let mut pos = Vec::with_capacity(nu * nv);
+    for j in 0..nv {
+        for i in 0..nu {
+            let u = std::f64::consts::TAU * (i as f64 + 0.5 * (j % 2) as f64) / nu as f64;
+            let v = std::f64::consts::TAU * j as f64 / nv as f64;
+            let rho = major + minor * v.cos();
+            pos.push([rho * u.cos(), rho * u.sin(), minor * v.sin()]);
+        }
+    }
+    let mut tris = Vec::with_capacity(2 * nu * nv);
+    for j in 0..nv {
+        for i in 0..nu {
+            if j % 2 == 0 {
+                tris.push([id(i, j), id(i + 1, j), id(i, j + 1)]);
+                tris.push([id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)]);
+            } else {
+                tris.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+                tris.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+            }
+        }
+    }
+    Embedded::new(SurfaceMesh::from_triangles(nu * nv, &tris)?, pos)
+}
+
 pub(super) const MAX_SUBDIVISIONS: u32 = 9;
 
 /// The unit sphere as a subdivided icosahedron.

@@ -35,7 +35,8 @@ mod solid;
 mod tests;
 
 pub use closed::{
-    cube_sphere, cube_sphere_with, genus_surface, icosphere, octahedron, sphere_tetrahedron, torus,
+    cube_sphere, cube_sphere_with, genus_surface, icosphere, octahedron, sphere_tetrahedron,
+    staggered_torus, torus,
 };
 pub use nonorientable::{klein_bottle, mobius_strip, projective_plane};
 pub use planar::{annulus, disk, grid};

@@ -812,3 +812,42 @@ fn voxel_tori_are_tori() {
     assert_eq!(blamed(voxel_torus(16, 0.5, 0.4)), "major"); // hole of 0.8 voxels
     assert!(voxel_torus(8, 0.6, 0.25).is_ok()); // tube of 1 voxel, hole of 1.4
 }
+
+#[test]
+fn staggered_torus_counts_acute_triangles_and_outward_normals() {
+    let (major, minor) = (2.0, 0.7);
+    let t = staggered_torus(major, minor, 36, 14).unwrap();
+    assert_eq!(t.cell_counts(), vec![36 * 14, 3 * 36 * 14, 2 * 36 * 14]);
+    assert_eq!(t.euler_characteristic(), 0);
+    let p = t.positions();
+    for f in 0..t.num_cells(2) {
+        let v = t.cell_vertices(2, f);
+        let [a, b, c] = [p[v[0] as usize], p[v[1] as usize], p[v[2] as usize]];
+        let sub = |x: [f64; 3], y: [f64; 3]| [x[0] - y[0], x[1] - y[1], x[2] - y[2]];
+        let dot = |x: [f64; 3], y: [f64; 3]| x[0] * y[0] + x[1] * y[1] + x[2] * y[2];
+        // every corner angle below 90°: the circumcentric ⋆₁ is positive
+        for (o, x, y) in [(a, b, c), (b, c, a), (c, a, b)] {
+            assert!(
+                dot(sub(x, o), sub(y, o)) > 0.0,
+                "face {f} has a right or obtuse angle"
+            );
+        }
+        // the normal points away from the core circle
+        let (e1, e2) = (sub(b, a), sub(c, a));
+        let n = [
+            e1[1] * e2[2] - e1[2] * e2[1],
+            e1[2] * e2[0] - e1[0] * e2[2],
+            e1[0] * e2[1] - e1[1] * e2[0],
+        ];
+        let m = [
+            (a[0] + b[0] + c[0]) / 3.0,
+            (a[1] + b[1] + c[1]) / 3.0,
+            (a[2] + b[2] + c[2]) / 3.0,
+        ];
+        let rho = (m[0] * m[0] + m[1] * m[1]).sqrt();
+        let core = [major * m[0] / rho, major * m[1] / rho, 0.0];
+        assert!(dot(n, sub(m, core)) > 0.0, "face {f} points inward");
+    }
+    assert!(staggered_torus(2.0, 0.7, 36, 13).is_err());
+    assert!(staggered_torus(0.5, 0.7, 36, 14).is_err());
+}
