@@ -3,9 +3,9 @@
 use crate::input::{Input, InputArgs};
 use clap::Args;
 use serde_json::{Value, json};
-use std::collections::HashMap;
 use stokes_complex::io::MeshData;
-use stokes_complex::{Adjacency, CellComplex, DigitalSurface, FaceList, PolygonComplex};
+use stokes_complex::report::{Summary, list, summarize};
+use stokes_complex::{Adjacency, CellComplex, DigitalSurface};
 
 /// Arguments of `stokes info`.
 #[derive(Args, Debug)]
@@ -21,151 +21,49 @@ pub struct InfoArgs {
     png: Option<std::path::PathBuf>,
 }
 
-/// At most this many offending elements are listed per kind of problem.
-const LIST: usize = 10;
-
-/// Appends the first [`LIST`] defects, one line each, and a count of the rest.
-fn list<D: std::fmt::Display>(problems: &mut Vec<String>, defects: &[D], what: &str) {
-    problems.extend(defects.iter().take(LIST).map(|d| d.to_string()));
-    if defects.len() > LIST {
-        problems.push(format!(
-            "{} {what} in all; the first {LIST} are listed",
-            defects.len()
-        ));
-    }
-}
-
-/// The faces a polygon complex can be built from: those that list no vertex twice and do
-/// not repeat the vertex set of an earlier face. Each kind set aside gets one problem line
-/// naming its first instance; returns the faces kept and how many were set aside.
-fn usable_faces(faces: &FaceList, problems: &mut Vec<String>) -> (FaceList, usize) {
-    let mut kept = FaceList::new();
-    let mut seen: HashMap<Vec<u32>, usize> = HashMap::new();
-    let (mut repeated_vertex, mut repeated_face) = (Vec::new(), Vec::new());
-    for (f, face) in faces.iter().enumerate() {
-        let mut key = face.to_vec();
-        key.sort_unstable();
-        if key.windows(2).any(|w| w[0] == w[1]) {
-            repeated_vertex.push(f);
-        } else if let Some(&first) = seen.get(&key) {
-            repeated_face.push((f, first));
-        } else {
-            seen.insert(key, f);
-            kept.push(face);
+/// The JSON object of a summary.
+fn summary_json(s: &Summary) -> serde_json::Map<String, Value> {
+    let mut m = serde_json::Map::new();
+    m.insert("dimension".into(), json!(s.dimension));
+    m.insert("cells".into(), json!(s.cells));
+    m.insert("euler_characteristic".into(), json!(s.euler_characteristic));
+    m.insert("orientable".into(), json!(s.orientable));
+    m.insert(
+        "consistently_oriented".into(),
+        json!(s.consistently_oriented),
+    );
+    m.insert("components".into(), json!(s.components));
+    match &s.boundary_loop_lengths {
+        Some(lengths) => {
+            m.insert("boundary_loops".into(), json!(lengths.len()));
+            m.insert("boundary_loop_lengths".into(), json!(lengths));
+        }
+        None => {
+            m.insert("boundary_loops".into(), Value::Null);
         }
     }
-    if let Some(&f) = repeated_vertex.first() {
-        problems.push(format!(
-            "{} faces list a vertex twice (first: face {f} {:?}); they are left out of this \
-             report; `stokes repair` drops them",
-            repeated_vertex.len(),
-            faces.face(f)
-        ));
-    }
-    if let Some(&(f, first)) = repeated_face.first() {
-        problems.push(format!(
-            "{} faces repeat an earlier face (first: face {f} repeats face {first}); they are \
-             left out of this report; `stokes repair` drops them",
-            repeated_face.len()
-        ));
-    }
-    (kept, repeated_vertex.len() + repeated_face.len())
+    m.insert("boundary_facets".into(), json!(s.boundary_facets));
+    m
 }
 
 /// The summary every complex gets from the trait alone.
 fn summary<C: CellComplex>(c: &C) -> serde_json::Map<String, Value> {
-    let o = c.orientation();
-    let loops = c.boundary_loops();
-    let mut m = serde_json::Map::new();
-    m.insert("dimension".into(), json!(c.dim()));
-    m.insert("cells".into(), json!(c.cell_counts()));
-    m.insert(
-        "euler_characteristic".into(),
-        json!(c.euler_characteristic()),
-    );
-    let orientable = if o.branching_facet.is_some() {
-        Value::Null
-    } else {
-        json!(o.is_orientable())
-    };
-    m.insert("orientable".into(), orientable);
-    m.insert(
-        "consistently_oriented".into(),
-        json!(o.is_consistent() && o.branching_facet.is_none()),
-    );
-    m.insert("components".into(), json!(c.connected_components().count));
-    if c.dim() == 2 {
-        m.insert("boundary_loops".into(), json!(loops.len()));
-        m.insert(
-            "boundary_loop_lengths".into(),
-            json!(loops.iter().map(|l| l.edges.len()).collect::<Vec<_>>()),
-        );
-    } else {
-        m.insert("boundary_loops".into(), Value::Null);
-    }
-    m.insert("boundary_facets".into(), json!(c.boundary_facets().len()));
-    m
+    summary_json(&summarize(c))
 }
 
 fn mesh_report(mesh: &MeshData) -> crate::CliResult<serde_json::Map<String, Value>> {
-    let mut problems: Vec<String> = Vec::new();
-    let unref = mesh.unreferenced_vertices();
-    let (mut m, manifold) = if !mesh.tets.is_empty() {
-        let c = mesh.to_simplicial()?;
-        let mut m = summary(&c);
-        let o = c.orientation();
-        let defects = c.link_defects()?;
-        list(
-            &mut problems,
-            &defects,
-            "simplices whose links are not spheres, disks, circles or arcs",
-        );
-        if let Some(f) = o.inconsistent_facet {
-            problems.push(format!(
-                "inconsistent orientation at triangle {:?}",
-                c.cell_vertices(2, f)
-            ));
-        }
-        m.insert("kind".into(), json!("tetrahedral"));
-        (m, defects.is_empty())
-    } else {
-        // a raw scan may repeat faces or list a vertex twice in one: describe the rest and
-        // say what was set aside, instead of refusing the file
-        let (faces, set_aside) = usable_faces(&mesh.faces, &mut problems);
-        let c = PolygonComplex::new(mesh.positions.len(), &faces)?;
-        let mut m = summary(&c);
-        let kind = if mesh.faces.all_triangles() {
-            "triangle surface"
-        } else {
-            "polygon surface"
-        };
-        m.insert("kind".into(), json!(kind));
-        // a surface whatever the orientation of its faces: that is `consistently_oriented`
-        let defects = c.manifold_defects();
-        list(&mut problems, &defects, "non-manifold edges and vertices");
-        let o = c.orientation();
-        if let (Some(e), None) = (o.inconsistent_facet, o.branching_facet) {
-            let [a, b] = c.edges()[e];
-            problems.push(format!(
-                "inconsistent orientation: the two faces at edge ({a}, {b}) traverse it in the \
-                 same direction"
-            ));
-        }
-        m.insert("faces_set_aside".into(), json!(set_aside));
-        let manifold = defects.is_empty() && set_aside == 0;
-        (m, manifold)
-    };
-    if !unref.is_empty() {
-        problems.push(format!(
-            "{} unreferenced vertices (first: {:?}); they count as components and in χ; \
-             `stokes convert --drop-unreferenced` removes them",
-            unref.len(),
-            &unref[..unref.len().min(LIST)]
-        ));
+    let r = stokes_complex::report::mesh_report(mesh)?;
+    let mut m = summary_json(&r.summary);
+    m.insert("kind".into(), json!(r.kind));
+    if let Some(n) = r.faces_set_aside {
+        m.insert("faces_set_aside".into(), json!(n));
     }
-    m.insert("manifold".into(), json!(manifold));
-    m.insert("unreferenced_vertices".into(), json!(unref.len()));
-    m.insert("problems".into(), json!(problems));
+    m.insert("manifold".into(), json!(r.manifold));
+    m.insert(
+        "unreferenced_vertices".into(),
+        json!(r.unreferenced_vertices),
+    );
+    m.insert("problems".into(), json!(r.problems));
     Ok(m)
 }
 

@@ -54,6 +54,7 @@ mod manifold;
 mod polygonal;
 pub mod raster;
 pub mod repair;
+pub mod report;
 mod simplicial;
 mod surface;
 
