@@ -8,6 +8,7 @@ use numpy::{PyReadonlyArray2, PyReadonlyArray3};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use stokes_complex::Image;
+use stokes_complex::io::numbers::check_positive;
 use stokes_phasefield::images::{self, RestoreOptions};
 use stokes_phasefield::mesh::{MeshDual, MeshOptions, denoise_mesh};
 use stokes_phasefield::{Schedule, Variant};
@@ -44,6 +45,9 @@ pub fn denoise<'py>(
     max_iter: usize,
     tol: f64,
 ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+    // as `stokes denoise`: λ a strictly decreasing list (a scale space), every ε positive
+    check_positive("lam", &lambdas, true).map_err(stokes_error)?;
+    check_positive("eps", &eps, false).map_err(stokes_error)?;
     let a = image.as_array();
     let (h, w, c) = a.dim();
     let pixels: Vec<f64> = a.iter().copied().collect();
