@@ -115,14 +115,13 @@ fn build<G: Geometry + Clone, N: Dimension>(
         }
         DualChoice::Weighted(w) => {
             if w.len() != g.num_cells(0) {
-                return Err(format!(
-                    "{} weights for {} vertices",
-                    w.len(),
-                    g.num_cells(0)
-                )
-                .into());
+                return Err(format!("{} weights for {} vertices", w.len(), g.num_cells(0)).into());
             }
-            (Calculus::with_dual(g, Weighted::new(w.clone())?)?, None, vec![])
+            (
+                Calculus::with_dual(g, Weighted::new(w.clone())?)?,
+                None,
+                vec![],
+            )
         }
         DualChoice::IntrinsicDelaunay(_) => {
             return Err("dual=\"intrinsic-delaunay\" needs a triangle surface mesh".into());
@@ -139,7 +138,10 @@ fn build<G: Geometry + Clone, N: Dimension>(
                 ("min_star1_after", r.min_star1[1]),
                 ("iterations", r.iterations as f64),
                 ("converged", f64::from(u8::from(r.converged))),
-                ("circumcircle_bound", f64::from(u8::from(r.circumcircle_bound))),
+                (
+                    "circumcircle_bound",
+                    f64::from(u8::from(r.circumcircle_bound)),
+                ),
             ];
             (Calculus::with_dual(g, r.dual())?, None, extra)
         }
@@ -184,7 +186,14 @@ fn intrinsic(mesh: &MeshHandle, mollify: Option<f64>) -> Res<(AnyCalculus, Extra
 }
 
 /// A named operator as (shape, rows, cols, values, row cells, column cells).
-type Triplets = ((usize, usize), Vec<i64>, Vec<i64>, Vec<f64>, CellIndex, CellIndex);
+type Triplets = (
+    (usize, usize),
+    Vec<i64>,
+    Vec<i64>,
+    Vec<f64>,
+    CellIndex,
+    CellIndex,
+);
 
 fn triplets(op: NamedOperator) -> Triplets {
     let t = op.matrix.triplets();
@@ -220,11 +229,9 @@ impl CalculusHandle {
         Ok(match (form, is_form_op) {
             (Some(beta), true) => {
                 if beta.len() != edges {
-                    return Err(format!(
-                        "{name}: {} form values for {edges} edges",
-                        beta.len()
-                    )
-                    .into());
+                    return Err(
+                        format!("{name}: {} form values for {edges} edges", beta.len()).into(),
+                    );
                 }
                 each!(calc, c => c.operator_by_name_with_form(name, beta)?)
             }
@@ -328,9 +335,8 @@ impl CalculusHandle {
         name: &str,
         form: Option<Vec<f64>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let ((m, n), r, c, v, rc, cc) = detached(py, || {
-            Ok(triplets(self.named(name, form.as_deref())?))
-        })?;
+        let ((m, n), r, c, v, rc, cc) =
+            detached(py, || Ok(triplets(self.named(name, form.as_deref())?)))?;
         let out = (
             (m, n),
             vector(py, r),

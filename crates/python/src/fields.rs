@@ -134,15 +134,16 @@ pub fn ricci_flow<'py>(
     max_iterations: usize,
     flips: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let opts =
-        options(scheme, boundary, tolerance, max_iterations, flips).map_err(stokes_error)?;
+    let opts = options(scheme, boundary, tolerance, max_iterations, flips).map_err(stokes_error)?;
     let mut targets = Vec::new();
     for (list, scale) in [(&cones, FRAC_PI_2), (&angles, 1.0)] {
         for &(v, x) in list {
             let v = usize::try_from(v)
                 .map_err(|_| stokes_error(format!("cone at vertex {v}: not a vertex index")))?;
             if !x.is_finite() {
-                return Err(stokes_error(format!("cone at vertex {v}: {x} is not finite")));
+                return Err(stokes_error(format!(
+                    "cone at vertex {v}: {x} is not finite"
+                )));
             }
             targets.push(Cone::radians(v, x * scale));
         }
@@ -247,13 +248,16 @@ fn make_field(
         (Some(sing), "trivial-connection") => {
             let tc = trivial_connection_any_genus(&conn, sing, n)?;
             let max_adj = tc.adjustment.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-            (tc.field, "trivial-connection", vec![("max_adjustment", max_adj)])
+            (
+                tc.field,
+                "trivial-connection",
+                vec![("max_adjustment", max_adj)],
+            )
         }
         (Some(_), other) => {
-            return Err(format!(
-                "unknown method {other:?}: flat-metric or trivial-connection"
-            )
-            .into());
+            return Err(
+                format!("unknown method {other:?}: flat-metric or trivial-connection").into(),
+            );
         }
     };
     Ok(Field {

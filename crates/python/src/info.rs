@@ -102,5 +102,7 @@ pub fn info<'py>(py: Python<'py>, complex: &Bound<'py, PyAny>) -> PyResult<Bound
         d.set_item("problems", f.problems)?;
         return Ok(d);
     }
-    Err(stokes_error("info takes a stokes.Mesh or a stokes.volume(...)"))
+    Err(stokes_error(
+        "info takes a stokes.Mesh or a stokes.volume(...)",
+    ))
 }

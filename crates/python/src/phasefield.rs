@@ -69,7 +69,11 @@ pub fn denoise<'py>(
         variant: match variant {
             "u2v0" => Variant::U2V0,
             "u0v1" => Variant::U0V1,
-            other => return Err(stokes_error(format!("unknown variant {other:?}: u2v0 or u0v1"))),
+            other => {
+                return Err(stokes_error(format!(
+                    "unknown variant {other:?}: u2v0 or u0v1"
+                )));
+            }
         },
         alpha,
         schedule: Schedule {
@@ -83,7 +87,10 @@ pub fn denoise<'py>(
     let (u, v) = detached(py, || restore((h, w, c), pixels, mask, &options))?;
     let u = numpy::ndarray::Array3::from_shape_vec((h, w, c), u).map_err(stokes_error)?;
     let v = matrix(py, v, h, w)?;
-    Ok((numpy::IntoPyArray::into_pyarray(u, py).into_any(), v.into_any()))
+    Ok((
+        numpy::IntoPyArray::into_pyarray(u, py).into_any(),
+        v.into_any(),
+    ))
 }
 
 /// Ambrosio–Tortorelli denoising of a triangle mesh (normals → AT → positions).

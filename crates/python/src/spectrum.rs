@@ -114,9 +114,11 @@ where
             "circumcentric",
         ),
         Some("mixed") => {
-            return Err("dual=\"mixed\" defines only vertex areas (⋆₀); degree=1 needs ⋆₁ and \
+            return Err(
+                "dual=\"mixed\" defines only vertex areas (⋆₀); degree=1 needs ⋆₁ and \
                         ⋆₂: use circumcentric or barycentric"
-                .into());
+                    .into(),
+            );
         }
         Some(other) => return Err(unknown_dual(other)),
     };

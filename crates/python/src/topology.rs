@@ -8,7 +8,9 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use stokes_complex::io::MeshData;
 use stokes_complex::{CellComplex, Embedded, PolygonComplex};
-use stokes_dec::{Barycentric, Calculus, D0, D1, D2, Dim2, Dim3, Dimension, Geometry, InDim, Primal};
+use stokes_dec::{
+    Barycentric, Calculus, D0, D1, D2, Dim2, Dim3, Dimension, Geometry, InDim, Primal,
+};
 use stokes_topology::harmonic::{harmonic_basis_from_cohomology, random_harmonic_basis};
 use stokes_topology::hodge::HodgeSolver;
 
@@ -50,7 +52,9 @@ pub fn complex_of(py: Python<'_>, obj: &Bound<'_, PyAny>) -> PyResult<Complex> {
             })
         });
     }
-    Err(stokes_error("expected a stokes.Mesh or a stokes.volume(...)"))
+    Err(stokes_error(
+        "expected a stokes.Mesh or a stokes.volume(...)",
+    ))
 }
 
 /// Runs `$body` with `$g` bound to the geometry and `$n` to its dimension type.
@@ -279,9 +283,10 @@ pub fn hodge_decomposition<'py>(
     dual: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
     let c = complex_of(py, complex)?;
-    let p = detached(py, move || {
-        each_complex!(&c, g, N => decompose::<_, N>(g, omega, dual))
-    })?;
+    let p = detached(
+        py,
+        move || each_complex!(&c, g, N => decompose::<_, N>(g, omega, dual)),
+    )?;
     let d = PyDict::new(py);
     d.set_item("exact", vector(py, p.exact))?;
     d.set_item("coexact", vector(py, p.coexact))?;

@@ -43,7 +43,9 @@ impl VolumeHandle {
             )));
         }
         if shape.iter().product::<usize>() != mask.len() {
-            return Err(crate::error::stokes_error("the shape does not match the data"));
+            return Err(crate::error::stokes_error(
+                "the shape does not match the data",
+            ));
         }
         Ok(VolumeHandle { shape, mask })
     }
