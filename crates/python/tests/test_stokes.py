@@ -415,3 +415,51 @@ def test_error_messages_name_the_offender():
     img[3, 4] = np.nan
     with pytest.raises(stokes.StokesError, match="NaN"):
         stokes.denoise(img)
+
+
+# --- the same matrices as `stokes operator` writes ----------------------------------------
+
+
+def cli_binary():
+    import os
+    import pathlib
+
+    if os.environ.get("STOKES_CLI"):
+        return os.environ["STOKES_CLI"]
+    root = pathlib.Path(__file__).resolve().parents[3]
+    for profile in ("debug", "release"):
+        p = root / "target" / profile / "stokes"
+        if p.exists():
+            return str(p)
+    return None
+
+
+@pytest.mark.skipif(cli_binary() is None, reason="no stokes binary (cargo build -p stokes-cli, or STOKES_CLI)")
+@pytest.mark.parametrize("dual", ["circumcentric", "barycentric", "mixed"])
+def test_operators_equal_the_cli_matrix_market_files(tmp_path, dual):
+    import subprocess
+
+    import scipy.io
+
+    V, F = torus(n=10, m=6, jitter=1.0, seed=7)
+    path = tmp_path / "t.obj"
+    stokes.Mesh(V, F).write(path)
+    mesh = stokes.read_mesh(path)  # the positions as the CLI reads them
+    calc = stokes.Calculus(mesh, dual=dual)
+    names = ["mass", "star0", "star0-inv"]
+    if dual != "mixed":
+        names += ["laplacian", "d0", "d1", "star1", "star2-inv", "codiff1", "hodge-laplacian1", "divergence", "curl", "m01", "dual-d0"]
+    for name in names:
+        out = tmp_path / f"{name}.mtx"
+        cells = tmp_path / f"{name}.cells"
+        subprocess.run(
+            [cli_binary(), "--quiet", "operator", "--mesh", str(path), "--op", name, "--dual", dual, "--out", str(out), "--cells", str(cells)],
+            check=True,
+        )
+        ref = sp.csc_matrix(scipy.io.mmread(out))
+        A = calc.operator(name)
+        assert A.shape == ref.shape and abs(A - ref).max() == 0, name
+        rows, _ = calc.operator_cells(name)
+        listed = [line.split() for line in cells.read_text().splitlines() if line and not line.startswith("#")]
+        got = calc.cells(rows["degree"]).tolist()
+        assert [list(map(int, c)) for c in listed[: len(got)]] == got, name
