@@ -33,15 +33,8 @@ pub enum DualChoice {
     Hot,
 }
 
-/// The operators `--dual intrinsic-delaunay` provides: those indexed by vertices only (the
-/// intrinsic edges and triangles are not the input's).
-const VERTEX_OPERATORS: &[&str] = &[
-    "laplacian",
-    "mass",
-    "star0",
-    "star0-inv",
-    "hodge-laplacian0",
-];
+/// The operators `--dual intrinsic-delaunay` provides: those indexed by vertices only.
+const VERTEX_OPERATORS: &[&str] = stokes_dec::VERTEX_OPERATOR_NAMES;
 
 /// The file format of the matrix written.
 #[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]

@@ -171,24 +171,8 @@ where
         if a.k > n {
             return Err(format!("--k {} is more than the {n} vertices", a.k).into());
         }
-        // the constant on each component is in the kernel of L (L·1 = 0 there, closed or
-        // not): deflating them spares the eigensolver a kernel of the dimension of the number
-        // of components (a repaired scan may have hundreds), on which it stalls. k of them
-        // suffice (the k smallest eigenvalues are then all zero); isolated vertices have none.
-        let comps = g.connected_components();
-        let mut size = vec![0usize; comps.count];
-        for &c in &comps.vertex_component {
-            size[c as usize] += 1;
-        }
-        let mut opts = opts;
-        for c in (0..comps.count).filter(|&c| size[c] > 1).take(a.k) {
-            let indicator = comps
-                .vertex_component
-                .iter()
-                .map(|&x| if x as usize == c { 1.0 } else { 0.0 })
-                .collect();
-            opts = opts.deflating(indicator);
-        }
+        // the constants of the components span the kernel of L: deflate them
+        let opts = opts.deflating_components(&g, a.k);
         let (l, m, dual) = match a.dual {
             Some(DualChoice::Circumcentric) => {
                 let (l, m) =

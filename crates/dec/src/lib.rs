@@ -89,6 +89,7 @@
 #![warn(missing_docs)]
 mod calculus;
 pub mod cotan;
+mod deflation;
 mod degree;
 mod dual;
 mod error;
@@ -120,7 +121,9 @@ pub use geometry::{Geometry, Intrinsic, LocalSimplex, local_simplex};
 pub use hot::{Hot, HotOptions, HotReport};
 pub use intrinsic::{IntrinsicLaplacian, IntrinsicTriangulation, intrinsic_delaunay_laplacian};
 pub use matrix::Matrix;
-pub use named::{CellIndex, FORM_OPERATOR_NAMES, NamedOperator, OPERATOR_NAMES};
+pub use named::{
+    CellIndex, FORM_OPERATOR_NAMES, NamedOperator, OPERATOR_NAMES, VERTEX_OPERATOR_NAMES,
+};
 pub use operator::{Operator, Space};
 pub use wedge::WedgeDegree;
 pub use weighted::{Weighted, weighted_circumcenter, weighted_reference};

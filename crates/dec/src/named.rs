@@ -69,6 +69,16 @@ pub const OPERATOR_NAMES: &[(&str, &str)] = &[
     ),
 ];
 
+/// The operators a calculus on an intrinsic triangulation provides in the input's indexing:
+/// those indexed by vertices only (its edges and triangles are not the input's).
+pub const VERTEX_OPERATOR_NAMES: &[&str] = &[
+    "laplacian",
+    "mass",
+    "star0",
+    "star0-inv",
+    "hodge-laplacian0",
+];
+
 fn parse_degree(name: &str, prefix: &str, suffix: &str) -> Option<usize> {
     let mid = name.strip_prefix(prefix)?.strip_suffix(suffix)?;
     if mid.len() == 1 {

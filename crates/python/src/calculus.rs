@@ -3,7 +3,7 @@
 use crate::arrays::{matrix, vector};
 use crate::error::{Res, detached, stokes_error};
 use crate::mesh::MeshHandle;
-use crate::volume::VolumeHandle;
+use crate::topology::{Complex, complex_of};
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -14,15 +14,8 @@ use stokes_dec::{
     Geometry, IntrinsicTriangulation, MixedVoronoi, NamedOperator, OPERATOR_NAMES, Weighted,
 };
 
-/// The operators the intrinsic Delaunay dual provides: those indexed by vertices only (the
-/// intrinsic edges and triangles are not the input's), as in `stokes operator`.
-const VERTEX_OPERATORS: &[&str] = &[
-    "laplacian",
-    "mass",
-    "star0",
-    "star0-inv",
-    "hodge-laplacian0",
-];
+/// The operators the intrinsic Delaunay dual provides, as in `stokes operator`.
+const VERTEX_OPERATORS: &[&str] = stokes_dec::VERTEX_OPERATOR_NAMES;
 
 /// The operators a mixed Voronoi dual changes (it defines vertex areas only).
 const MIXED_OPERATORS: &[&str] = &["mass", "star0", "star0-inv"];
@@ -278,53 +271,30 @@ impl CalculusHandle {
         mollify: Option<f64>,
     ) -> PyResult<Self> {
         let choice = DualChoice::parse(&dual, weights, mollify).map_err(stokes_error)?;
-        if let Ok(mesh) = complex.cast::<MeshHandle>() {
-            let mesh = mesh.get();
-            let data = std::sync::Arc::clone(&mesh.data);
-            let tets = mesh.is_tetrahedral();
-            let (main, mixed, extra) = detached(py, || {
-                if let DualChoice::IntrinsicDelaunay(eps) = choice {
-                    let (c, e) = intrinsic(&MeshHandle { data }, eps)?;
-                    return Ok((c, None, e));
-                }
-                if tets {
-                    wrap::<_, Dim3>(data.to_simplicial()?, &choice, AnyCalculus::Tetrahedral)
-                } else {
-                    let c = PolygonComplex::new(data.positions.len(), &data.faces)?;
-                    let g = Embedded::new(c, data.positions.clone())?;
-                    wrap::<_, Dim2>(g, &choice, AnyCalculus::Surface)
-                }
+        let (main, mixed, extra) = if let DualChoice::IntrinsicDelaunay(eps) = choice {
+            let mesh = complex.cast::<MeshHandle>().map_err(|_| {
+                stokes_error("dual=\"intrinsic-delaunay\" needs a triangle surface mesh")
             })?;
-            return Ok(CalculusHandle {
-                main,
-                mixed,
-                dual,
-                extra,
-            });
-        }
-        if let Ok(vol) = complex.cast::<VolumeHandle>() {
-            let vol = vol.get();
-            let (main, mixed, extra) = detached(py, || {
-                if let DualChoice::IntrinsicDelaunay(_) = choice {
-                    return Err("dual=\"intrinsic-delaunay\" needs a triangle surface mesh".into());
-                }
-                let c = vol.complex()?;
-                if vol.shape.len() == 2 {
-                    wrap::<_, Dim2>(c, &choice, AnyCalculus::Pixels)
-                } else {
-                    wrap::<_, Dim3>(c, &choice, AnyCalculus::Voxels)
-                }
-            })?;
-            return Ok(CalculusHandle {
-                main,
-                mixed,
-                dual,
-                extra,
-            });
-        }
-        Err(stokes_error(
-            "a Calculus is built on a stokes.Mesh or a stokes.volume(...)",
-        ))
+            let data = std::sync::Arc::clone(&mesh.get().data);
+            detached(py, move || {
+                let (c, e) = intrinsic(&MeshHandle { data }, eps)?;
+                Ok((c, None, e))
+            })?
+        } else {
+            let c = complex_of(py, complex)?;
+            detached(py, || match c {
+                Complex::Surface(g) => wrap::<_, Dim2>(g, &choice, AnyCalculus::Surface),
+                Complex::Tetrahedral(g) => wrap::<_, Dim3>(g, &choice, AnyCalculus::Tetrahedral),
+                Complex::Pixels(g) => wrap::<_, Dim2>(g, &choice, AnyCalculus::Pixels),
+                Complex::Voxels(g) => wrap::<_, Dim3>(g, &choice, AnyCalculus::Voxels),
+            })?
+        };
+        Ok(CalculusHandle {
+            main,
+            mixed,
+            dual,
+            extra,
+        })
     }
 
     /// The named operator as `(shape, rows, cols, values, row_cells, col_cells)`.

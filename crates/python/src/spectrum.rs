@@ -18,26 +18,6 @@ struct Spectrum {
     dual: &'static str,
 }
 
-/// The options with the constant of every component (of more than one vertex, at most `k`)
-/// deflated: they span the kernel of L, on which the eigensolver would otherwise stall.
-fn deflated<G: Geometry>(g: &G, k: usize) -> EigenOptions {
-    let comps = g.connected_components();
-    let mut size = vec![0usize; comps.count];
-    for &c in &comps.vertex_component {
-        size[c as usize] += 1;
-    }
-    let mut opts = EigenOptions::default();
-    for c in (0..comps.count).filter(|&c| size[c] > 1).take(k) {
-        let indicator = comps
-            .vertex_component
-            .iter()
-            .map(|&x| if x as usize == c { 1.0 } else { 0.0 })
-            .collect();
-        opts = opts.deflating(indicator);
-    }
-    opts
-}
-
 /// L φ = λ M φ with L = d₀ᵀ⋆₁d₀ and M the mixed-Voronoi areas by default (circumcentric
 /// where the mixed dual does not apply), or the pencil of the dual asked for.
 fn functions<G: Geometry, N: Dimension>(g: &G, k: usize, dual: Option<&str>) -> Res<Spectrum>
@@ -48,7 +28,7 @@ where
     if k > n {
         return Err(format!("k = {k} is more than the {n} vertices").into());
     }
-    let opts = deflated(g, k);
+    let opts = EigenOptions::default().deflating_components(g, k);
     let (l, m, name) = match dual {
         Some("circumcentric") => {
             let (l, m) = Calculus::<_, N>::with_dual(g, Circumcentric)?.hodge_pencil::<D0>()?;
