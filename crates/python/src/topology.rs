@@ -279,9 +279,10 @@ where
 pub fn hodge_decomposition<'py>(
     py: Python<'py>,
     complex: &Bound<'py, PyAny>,
-    omega: Vec<f64>,
+    omega: numpy::PyReadonlyArray1<'py, f64>,
     dual: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let omega = omega.as_array().to_vec();
     let c = complex_of(py, complex)?;
     let p = detached(
         py,

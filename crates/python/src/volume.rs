@@ -35,7 +35,8 @@ impl VolumeHandle {
 impl VolumeHandle {
     /// A set from its numpy shape and C-order flags.
     #[new]
-    fn new(shape: Vec<usize>, mask: Vec<bool>) -> PyResult<Self> {
+    fn new(shape: Vec<usize>, mask: numpy::PyReadonlyArray1<'_, bool>) -> PyResult<Self> {
+        let mask = mask.as_array().to_vec();
         if !(2..=3).contains(&shape.len()) {
             return Err(crate::error::stokes_error(format!(
                 "a volume is a 2-D or 3-D array, got {} dimensions",

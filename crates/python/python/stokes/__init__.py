@@ -314,7 +314,7 @@ class Volume:
         if a.dtype.kind == "f" and not np.isfinite(a).all():
             i = int(np.argmax(~np.isfinite(a).reshape(-1)))
             raise StokesError(f"volume: entry {np.unravel_index(i, a.shape)} is not finite")
-        mask = (a != 0).reshape(-1).tolist()
+        mask = np.ascontiguousarray((a != 0).reshape(-1))
         self._h = _stokes.VolumeHandle(list(a.shape), mask)
 
     @property
@@ -485,7 +485,7 @@ def hodge_decomposition(complex, omega, dual="auto"):
     the ``copotential`` Ω (per face) and the ``dual`` used (as in :func:`harmonic_basis`).
     Crane, de Goes, Desbrun, Schröder 2013."""
     w = _float_array(omega, "omega", ndim=1)
-    return _stokes.hodge_decomposition(_handle(complex), w.tolist(), _str(dual, "dual"))
+    return _stokes.hodge_decomposition(_handle(complex), w, _str(dual, "dual"))
 
 
 # ---------------------------------------------------------------------------------------
