@@ -463,3 +463,26 @@ def test_operators_equal_the_cli_matrix_market_files(tmp_path, dual):
         listed = [line.split() for line in cells.read_text().splitlines() if line and not line.startswith("#")]
         got = calc.cells(rows["degree"]).tolist()
         assert [list(map(int, c)) for c in listed[: len(got)]] == got, name
+
+
+def test_the_other_duals():
+    V, F = bumpy_sphere()
+    mesh = stokes.Mesh(V, F)
+    circ = stokes.Calculus(mesh)
+    # the power dual of zero weights is the Voronoi (circumcentric) dual
+    zero = stokes.Calculus(mesh, dual="weighted", weights=np.zeros(len(V)))
+    for name in ("star1", "laplacian", "star0"):
+        assert abs(zero.operator(name) - circ.operator(name)).max() < 1e-10 * abs(circ.operator(name)).max()
+    # intrinsic Delaunay: a Laplacian with non-positive off-diagonal entries (Bobenko &
+    # Springborn), the same as the circumcentric one where no edge flipped
+    idt = stokes.Calculus(mesh, dual="intrinsic-delaunay")
+    L = idt.operator("laplacian").tocoo()
+    assert (L.data[L.row != L.col] <= 1e-12).all()
+    assert np.abs(L @ np.ones(len(V))).max() < 1e-10
+    if idt.report["flips"] == 0:
+        assert abs(L - circ.operator("laplacian")).max() < 1e-10
+    # HOT: no more negative ⋆₁ entries than before
+    hot = stokes.Calculus(mesh, dual="hot")
+    r = hot.report
+    assert r["negative_star1_after"] <= r["negative_star1_before"]
+    assert (hot.operator("star1").diagonal() > 0).sum() >= (circ.operator("star1").diagonal() > 0).sum()
