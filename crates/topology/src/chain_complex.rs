@@ -25,12 +25,11 @@ pub(crate) trait ChainComplex {
     fn overflow(&self, k: usize) -> TopologyError;
 }
 
-/// The columns of an incidence matrix as sparse integer columns, after checking its shape:
-/// `shape` = (rows expected, what a row is, columns expected, what a column is).
-fn columns(
-    b: &Incidence,
-    shape: (usize, &'static str, usize, &'static str),
-) -> Result<Vec<Column>, TopologyError> {
+/// The shape (rows expected, what a row is, columns expected, what a column is) checked.
+type Shape = (usize, &'static str, usize, &'static str);
+
+/// `b` after checking its shape.
+fn check_shape(b: &Incidence, shape: Shape) -> Result<&Incidence, TopologyError> {
     let (rows, what_rows, cols, what_cols) = shape;
     for (expected, got, what) in [(rows, b.nrows(), what_rows), (cols, b.ncols(), what_cols)] {
         if expected != got {
@@ -41,6 +40,30 @@ fn columns(
             });
         }
     }
+    Ok(b)
+}
+
+/// The shape of ∂ₖ: one row per (k−1)-cell, one column per k-cell.
+fn boundary_shape<C: CellComplex + ?Sized>(c: &C, k: usize) -> Shape {
+    (
+        c.num_cells(k - 1),
+        "rows of the boundary operator ∂ₖ (one per (k−1)-cell)",
+        c.num_cells(k),
+        "columns of the boundary operator ∂ₖ (one per k-cell)",
+    )
+}
+
+/// ∂ₖ of `c` (1 ≤ k ≤ dim) after checking its shape against the cell counts.
+pub(crate) fn checked_boundary<C: CellComplex + ?Sized>(
+    c: &C,
+    k: usize,
+) -> Result<&Incidence, TopologyError> {
+    check_shape(c.boundary(k)?, boundary_shape(c, k))
+}
+
+/// The columns of an incidence matrix as sparse integer columns, after checking its shape.
+fn columns(b: &Incidence, shape: Shape) -> Result<Vec<Column>, TopologyError> {
+    let b = check_shape(b, shape)?;
     // entries are ±1 and rows do not repeat within a column: normalising cannot overflow
     Ok((0..b.ncols())
         .map(|j| {
@@ -60,14 +83,7 @@ impl<C: CellComplex + ?Sized> ChainComplex for Chains<'_, C> {
         self.0.num_cells(k)
     }
     fn differential(&self, k: usize) -> Result<Vec<Column>, TopologyError> {
-        let c = self.0;
-        let shape = (
-            c.num_cells(k - 1),
-            "rows of the boundary operator ∂ₖ (one per (k−1)-cell)",
-            c.num_cells(k),
-            "columns of the boundary operator ∂ₖ (one per k-cell)",
-        );
-        columns(c.boundary(k)?, shape)
+        columns(self.0.boundary(k)?, boundary_shape(self.0, k))
     }
     fn overflow(&self, k: usize) -> TopologyError {
         TopologyError::Overflow { degree: k }

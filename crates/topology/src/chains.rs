@@ -136,6 +136,20 @@ pub fn homology_generators_all<C: CellComplex + ?Sized>(
     c: &C,
 ) -> Result<HomologyBasis, TopologyError> {
     Ok(HomologyBasis {
+        generators: crate::reduction::generators(c)?,
+    })
+}
+
+/// [`homology_generators_all`] without the reduction: the method of the
+/// [module documentation](self) on the whole boundary operators. Generators of the same
+/// groups (not the same chains); the reference of the tests.
+///
+/// # Errors
+/// As [`homology_generators_all`].
+pub fn homology_generators_all_unreduced<C: CellComplex + ?Sized>(
+    c: &C,
+) -> Result<HomologyBasis, TopologyError> {
+    Ok(HomologyBasis {
         generators: generators_of(&Chains(c))?,
     })
 }

@@ -61,10 +61,14 @@ pub mod hodge;
 pub mod holomorphic;
 pub mod integer_cohomology;
 pub mod real;
+pub mod reduction;
 mod snf;
 
 use chain_complex::{ChainComplex, Chains};
-pub use chains::{HomologyBasis, HomologyGenerator, SparseChain, homology_generators_all};
+pub use chains::{
+    HomologyBasis, HomologyGenerator, SparseChain, homology_generators_all,
+    homology_generators_all_unreduced,
+};
 pub use cup::{CupForm, cup_form, cup_product};
 pub use cut::{CutGraph, CutMesh, cut_graph, cut_graph_through, cut_mesh};
 pub use cycles::{
@@ -80,6 +84,7 @@ pub use integer_cohomology::{
 pub use real::{
     RealChain, RealCohomology, combinatorial_laplacian, dual_cocycles, real_cohomology,
 };
+pub use reduction::{ReductionSummary, reduction_summary};
 pub use snf::{SmithForm, smith_form};
 #[doc(hidden)]
 pub use snf::{dense_invariant_factors_bigint, dense_invariant_factors_i64};
@@ -299,11 +304,27 @@ pub(crate) fn homology_of<X: ChainComplex>(x: &X) -> Result<Homology, TopologyEr
 
 /// The integral homology of `c` in every degree 0..=dim: Betti numbers and torsion.
 ///
+/// The complex is first reduced by coreductions and elementary collapses, which preserve
+/// integral homology (Mrozek & Batko 2009; method in [`reduction`]); the Smith normal form
+/// runs on the few cells left. [`homology_unreduced`] computes the same groups from the
+/// Smith normal forms of the whole boundary operators (the oracle of the tests).
+///
 /// # Errors
 /// [`TopologyError::Overflow`] if an entry leaves the 64-bit range in the sparse elimination
 /// or a torsion coefficient exceeds `u64` (the dense Smith normal form redoes an `i64`
 /// overflow over big integers; never met on boundary matrices of manifolds in practice), and
 /// [`TopologyError::Complex`] if the complex fails to give one of its boundary operators.
 pub fn homology<C: CellComplex + ?Sized>(c: &C) -> Result<Homology, TopologyError> {
+    reduction::homology(c)
+}
+
+/// The integral homology of `c` from the Smith normal forms of its whole boundary operators,
+/// without the reduction of [`homology`] (sparse unit-pivot elimination, then the dense Smith
+/// normal form of the block left): the same result, the slow obvious path kept as the
+/// reference.
+///
+/// # Errors
+/// As [`homology`].
+pub fn homology_unreduced<C: CellComplex + ?Sized>(c: &C) -> Result<Homology, TopologyError> {
     homology_of(&Chains(c))
 }
