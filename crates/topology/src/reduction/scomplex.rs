@@ -9,6 +9,12 @@
 
 use stokes_complex::{CellComplex, Incidence};
 
+/// The state of a removed cell.
+const ABSENT: u64 = u64::MAX;
+
+/// One coface, in the state word.
+const COFACE: u64 = 1 << 32;
+
 /// A cell as (degree, index in that degree).
 pub(super) type Cell = (usize, u32);
 
@@ -22,12 +28,10 @@ pub(super) struct SComplex<'a> {
     /// `cofaces[k]` for k < dim: the cofaces of every k-cell in compressed form
     /// (`ptr`, `idx`), the transpose of ∂ₖ₊₁ without signs.
     cofaces: Vec<(Vec<u32>, Vec<u32>)>,
-    /// `present[k][i]`: cell (k, i) is still in S.
-    present: Vec<Vec<bool>>,
-    /// `nf[k][i]`: the number of faces of (k, i) in S.
-    nf: Vec<Vec<u32>>,
-    /// `ncf[k][i]`: the number of cofaces of (k, i) in S.
-    ncf: Vec<Vec<u32>>,
+    /// `state[k][i]`: for a cell (k, i) in S, its number of faces in S (low 32 bits) and of
+    /// cofaces in S (high 32 bits); [`ABSENT`] once removed. One word per cell, so that a
+    /// neighbour's update is one memory access.
+    state: Vec<Vec<u64>>,
     /// Cells that had exactly one face in S when queued (candidates for a coreduction).
     pub(super) coreducible: std::collections::VecDeque<Cell>,
     /// Cells that had exactly one coface in S when queued (candidates for a collapse).
@@ -71,23 +75,30 @@ impl<'a> SComplex<'a> {
                 ncf.push(vec![0; n]);
             }
         }
-        let present = (0..=dim).map(|k| vec![true; c.num_cells(k)]).collect();
+        let state = nf
+            .iter()
+            .zip(&ncf)
+            .map(|(f, cf)| {
+                f.iter()
+                    .zip(cf)
+                    .map(|(&f, &cf)| f as u64 | (cf as u64) << 32)
+                    .collect()
+            })
+            .collect();
         let mut s = SComplex {
             dim,
             faces,
             cofaces,
-            present,
-            nf,
-            ncf,
+            state,
             coreducible: Default::default(),
             collapsible: Vec::new(),
         };
         for k in 0..=dim {
-            for i in 0..s.nf[k].len() as u32 {
-                if s.nf[k][i as usize] == 1 {
+            for i in 0..nf[k].len() as u32 {
+                if nf[k][i as usize] == 1 {
                     s.coreducible.push_back((k, i));
                 }
-                if s.ncf[k][i as usize] == 1 {
+                if ncf[k][i as usize] == 1 {
                     s.collapsible.push((k, i));
                 }
             }
@@ -97,22 +108,22 @@ impl<'a> SComplex<'a> {
 
     /// The number of k-cells of the whole complex (present or not).
     pub(super) fn num_cells(&self, k: usize) -> usize {
-        self.present[k].len()
+        self.state[k].len()
     }
 
     /// True when the cell is still in S.
     pub(super) fn is_present(&self, (k, i): Cell) -> bool {
-        self.present[k][i as usize]
+        self.state[k][i as usize] != ABSENT
     }
 
-    /// The number of faces of the cell in S.
+    /// The number of faces of the cell in S (the cell must be present).
     pub(super) fn num_faces(&self, (k, i): Cell) -> u32 {
-        self.nf[k][i as usize]
+        self.state[k][i as usize] as u32
     }
 
-    /// The number of cofaces of the cell in S.
+    /// The number of cofaces of the cell in S (the cell must be present).
     pub(super) fn num_cofaces(&self, (k, i): Cell) -> u32 {
-        self.ncf[k][i as usize]
+        (self.state[k][i as usize] >> 32) as u32
     }
 
     /// The faces of a cell of degree ≥ 1 in the whole complex, with their signs.
@@ -135,7 +146,7 @@ impl<'a> SComplex<'a> {
     pub(super) fn only_face(&self, cell: Cell) -> Option<(u32, i8)> {
         let k = cell.0;
         self.faces(cell)
-            .find(|&(f, _)| self.present[k - 1][f as usize])
+            .find(|&(f, _)| self.state[k - 1][f as usize] != ABSENT)
     }
 
     /// The one coface of `cell` still in S (the cell must have exactly one).
@@ -144,37 +155,39 @@ impl<'a> SComplex<'a> {
         self.cofaces(cell)
             .iter()
             .copied()
-            .find(|&c| self.present[k + 1][c as usize])
+            .find(|&c| self.state[k + 1][c as usize] != ABSENT)
     }
 
     /// Removes the cells from S (each present), updating the counts of their faces and
     /// cofaces and queueing those that now have exactly one face or coface left.
     pub(super) fn remove(&mut self, cells: &[Cell]) {
         for &(k, i) in cells {
-            debug_assert!(self.present[k][i as usize]);
-            self.present[k][i as usize] = false;
+            debug_assert!(self.state[k][i as usize] != ABSENT);
+            self.state[k][i as usize] = ABSENT;
         }
         for &(k, i) in cells {
             if k < self.dim {
                 let (ptr, idx) = &self.cofaces[k];
+                let up = &mut self.state[k + 1];
                 for &c in &idx[ptr[i as usize] as usize..ptr[i as usize + 1] as usize] {
-                    let c = c as usize;
-                    if self.present[k + 1][c] {
-                        self.nf[k + 1][c] -= 1;
-                        if self.nf[k + 1][c] == 1 {
-                            self.coreducible.push_back((k + 1, c as u32));
+                    let st = &mut up[c as usize];
+                    if *st != ABSENT {
+                        *st -= 1;
+                        if *st as u32 == 1 {
+                            self.coreducible.push_back((k + 1, c));
                         }
                     }
                 }
             }
             if let Some(b) = self.faces[k] {
                 let r = b.col_ptr()[i as usize]..b.col_ptr()[i as usize + 1];
+                let down = &mut self.state[k - 1];
                 for &f in &b.row_indices()[r] {
-                    let f = f as usize;
-                    if self.present[k - 1][f] {
-                        self.ncf[k - 1][f] -= 1;
-                        if self.ncf[k - 1][f] == 1 {
-                            self.collapsible.push((k - 1, f as u32));
+                    let st = &mut down[f as usize];
+                    if *st != ABSENT {
+                        *st -= COFACE;
+                        if *st >> 32 == 1 {
+                            self.collapsible.push((k - 1, f));
                         }
                     }
                 }
@@ -184,8 +197,8 @@ impl<'a> SComplex<'a> {
 
     /// The cells of degree k still in S, increasing.
     pub(super) fn remaining(&self, k: usize) -> Vec<u32> {
-        (0..self.present[k].len() as u32)
-            .filter(|&i| self.present[k][i as usize])
+        (0..self.state[k].len() as u32)
+            .filter(|&i| self.state[k][i as usize] != ABSENT)
             .collect()
     }
 }
