@@ -372,6 +372,10 @@ pub(crate) fn summary(problem: &Problem, options: &RestoreOptions, r: &Restorati
             "v_factorizations": rep.v_stats.factorizations,
             "u_cg_iterations": rep.u_stats.cg_iterations,
             "v_cg_iterations": rep.v_stats.cg_iterations,
+            "u_ic0_fallbacks": rep.u_stats.ic0_fallbacks,
+            "v_ic0_fallbacks": rep.v_stats.ic0_fallbacks,
+            "u_max_relative_residual": rep.u_stats.max_relative_residual,
+            "v_max_relative_residual": rep.v_stats.max_relative_residual,
         },
         "seconds": (rep.seconds * 1e3).round() / 1e3,
     })

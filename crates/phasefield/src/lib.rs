@@ -83,8 +83,10 @@
 //! `Σₖ Bₖᵀ diag(wₖ) Bₖ + diag(d)` for the fixed operators Bₖ through a slot map computed once
 //! and refills the values in place. The default [`SolverStrategy::Cg`] solves each system by
 //! conjugate gradients warm-started from the previous solution, preconditioned by an
-//! incomplete Cholesky factorisation (symbolic part once, with Eisenstat's trick when it has
-//! no fill, as on pixel grids); all channels iterate in lockstep. [`SolverStrategy::Direct`]
+//! incomplete Cholesky factorisation ([`stokes_dec::solve::Pcg`]: symbolic part once, no
+//! product with the matrix per step when the factor has no fill, as on pixel grids); all
+//! channels iterate in lockstep. [`SolverStrategy::Custom`] takes any
+//! [`stokes_dec::solve::SystemSolver`] of the user's. [`SolverStrategy::Direct`]
 //! refactorises a sparse Cholesky factor (symbolic analysis once) at every solve, and
 //! [`SolverStrategy::Pcg`] preconditions conjugate gradients by the last Cholesky factor,
 //! refactorising when the iterations grow — measured slower on images (docs/phasefield.md:
@@ -107,7 +109,7 @@
 
 pub mod digital;
 mod error;
-mod gram;
+use stokes_dec::solve::gram;
 pub mod images;
 mod linear;
 pub mod mesh;
@@ -117,7 +119,7 @@ pub mod surfaces;
 pub mod synthetic;
 
 pub use error::PhaseFieldError;
-pub use linear::{Preconditioner, SolverStrategy, SystemStats};
+pub use linear::{CustomSolver, Preconditioner, SolverBuilder, SolverStrategy, SystemStats};
 pub use model::{
     Alpha, AtModel, DEFAULT_ALPHA, DEFAULT_EPSILONS, DEFAULT_LAMBDA, Energy, EnergyRecord, Event,
     Report, Schedule, StageRecord, Step, Variant,

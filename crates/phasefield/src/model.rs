@@ -913,13 +913,7 @@ impl<'c, G: Geometry> AtModel<'c, G> {
 }
 
 fn diff(a: SystemStats, b: SystemStats) -> SystemStats {
-    SystemStats {
-        solves: a.solves - b.solves,
-        factorizations: a.factorizations - b.factorizations,
-        cg_iterations: a.cg_iterations - b.cg_iterations,
-        factor_seconds: a.factor_seconds - b.factor_seconds,
-        solve_seconds: a.solve_seconds - b.solve_seconds,
-    }
+    a.since(&b)
 }
 
 fn check_state(

@@ -15,6 +15,11 @@
 //!   is the constants (the cotangent Laplacian of a closed surface, pure Neumann problems).
 //! * [`DirichletSystem`] and [`solve_dirichlet`] — `A x = b` with some entries of `x`
 //!   prescribed, by elimination of the fixed rows and columns.
+//! * [`GramSystem`] — a symmetric matrix `Σₖ Bₖᵀ diag(wₖ) Bₖ + diag(d)` (or any fixed SPD
+//!   matrix) whose values are refilled in place on a fixed pattern, and [`SystemSolver`], the
+//!   one interface "solve `A x = b` with this `A`, refactor when its values change" that
+//!   [`SpdSolver`] and the preconditioned conjugate gradients [`Pcg`] (Jacobi, IC(0),
+//!   Eisenstat's trick) implement, and that a user can implement.
 //!
 //! The factorisations are faer 0.24's: an approximate minimum degree (AMD) fill-reducing
 //! ordering, then a supernodal or simplicial kernel as faer's automatic threshold chooses
@@ -191,10 +196,17 @@ fn norm2(a: &[f64]) -> f64 {
 
 mod cholesky;
 mod dirichlet;
+pub mod gram;
+mod ic0;
+pub mod pcg;
 mod poisson;
+mod system;
 #[cfg(test)]
 mod test_util;
 
 pub use cholesky::SpdSolver;
 pub use dirichlet::{DirichletSystem, solve_dirichlet};
+pub use gram::GramSystem;
+pub use pcg::{Pcg, Preconditioner};
 pub use poisson::{NullSpace, PoissonSolution, PoissonSolver};
+pub use system::{SolveStats, SystemSolver};

@@ -13,14 +13,13 @@
 //! diagonal), so the product `A x` and the preconditioners run branch-free loops. A
 //! compressed-column copy of the pattern serves the sparse Cholesky factorisation.
 
-use crate::PhaseFieldError;
+use crate::{DecError, Matrix};
 use faer::sparse::{SparseColMat, SymbolicSparseColMat};
-use stokes_dec::Matrix;
 
 /// A fixed-pattern symmetric matrix `Σₖ Bₖᵀ diag(wₖ) Bₖ + diag(d)` (see the module
 /// documentation).
 #[derive(Clone, Debug)]
-pub(crate) struct GramSystem {
+pub struct GramSystem {
     n: usize,
     /// Entries per row.
     width: usize,
@@ -47,20 +46,58 @@ pub(crate) struct GramSystem {
     col_ptr: Vec<usize>,
     row_idx: Vec<usize>,
     csc_pos: Vec<u32>,
+    /// Fixed values added to every assembly ([`from_sparse`](Self::from_sparse); empty
+    /// otherwise), in the layout of `val`.
+    base: Vec<f64>,
 }
 
 impl GramSystem {
     /// Analyses the pattern of `Σₖ BₖᵀBₖ + I` for matrices `Bₖ` with `n` columns each.
     ///
     /// # Errors
-    /// [`PhaseFieldError::LengthMismatch`] if a `Bₖ` does not have `n` columns,
-    /// [`PhaseFieldError::InvalidParameter`] if the pattern has more than 2³² entries.
-    pub(crate) fn new(n: usize, terms: &[&Matrix]) -> Result<Self, PhaseFieldError> {
+    /// [`DecError::LengthMismatch`] if a `Bₖ` does not have `n` columns,
+    /// [`DecError::InvalidParameter`] if the pattern has more than 2³² entries.
+    pub fn new(n: usize, terms: &[&Matrix]) -> Result<Self, DecError> {
+        Self::build(n, terms, None)
+    }
+
+    /// The fixed symmetric matrix `a` (square; only its lower triangle is read, the upper one
+    /// is taken as its mirror image) as a system without terms, so that any SPD matrix can be
+    /// handed to a [`SystemSolver`](super::SystemSolver); [`assemble`](Self::assemble) then
+    /// adds its diagonal to `a`.
+    ///
+    /// # Errors
+    /// [`DecError::LengthMismatch`] if `a` is not square, [`DecError::NonFinite`] for a
+    /// non-finite entry, [`DecError::InvalidParameter`] for more than 2³² entries.
+    pub fn from_sparse(a: &SparseColMat<usize, f64>) -> Result<Self, DecError> {
+        if a.nrows() != a.ncols() {
+            return Err(DecError::LengthMismatch {
+                what: "matrix rows",
+                expected: a.ncols(),
+                got: a.nrows(),
+            });
+        }
+        if let Some(index) = a.val().iter().position(|v| !v.is_finite()) {
+            return Err(DecError::NonFinite {
+                what: "matrix",
+                index,
+            });
+        }
+        let mut s = Self::build(a.ncols(), &[], Some(a))?;
+        s.assemble(&vec![0.0; s.n]);
+        Ok(s)
+    }
+
+    fn build(
+        n: usize,
+        terms: &[&Matrix],
+        base: Option<&SparseColMat<usize, f64>>,
+    ) -> Result<Self, DecError> {
         // Rows of each B as (column, value) lists, by a counting sort of its triplets.
         let mut rows_of: Vec<(Vec<usize>, Vec<(usize, f64)>)> = Vec::with_capacity(terms.len());
         for b in terms {
             if b.ncols() != n {
-                return Err(PhaseFieldError::LengthMismatch {
+                return Err(DecError::LengthMismatch {
                     what: "operator columns",
                     expected: n,
                     got: b.ncols(),
@@ -101,6 +138,12 @@ impl GramSystem {
                 }
             }
         }
+        if let Some(a) = base {
+            for (i, j, _) in lower(a) {
+                rows[j].push(i as u32);
+                rows[i].push(j as u32);
+            }
+        }
         for c in &mut rows {
             c.sort_unstable();
             c.dedup();
@@ -108,9 +151,9 @@ impl GramSystem {
         let width = rows.iter().map(Vec::len).max().unwrap_or(1);
         let total = n.saturating_mul(width);
         if total > u32::MAX as usize {
-            return Err(PhaseFieldError::InvalidParameter {
+            return Err(DecError::InvalidParameter {
                 name: "system size",
-                value: total.to_string(),
+                value: total as f64,
                 reason: "more than 2³² stored entries",
             });
         }
@@ -153,9 +196,9 @@ impl GramSystem {
             off += m;
         }
         if off > u32::MAX as usize {
-            return Err(PhaseFieldError::InvalidParameter {
+            return Err(DecError::InvalidParameter {
                 name: "system size",
-                value: off.to_string(),
+                value: off as f64,
                 reason: "more than 2³² weights",
             });
         }
@@ -198,6 +241,17 @@ impl GramSystem {
             }
         }
         drop(contrib);
+        let mut base_val = Vec::new();
+        if let Some(a) = base {
+            base_val = vec![0.0; total];
+            for (i, j, p) in lower(a) {
+                let v = a.val()[p];
+                base_val[slot_of(i, j) as usize] += v;
+                if i != j {
+                    base_val[slot_of(j, i) as usize] += v;
+                }
+            }
+        }
         Ok(GramSystem {
             n,
             width,
@@ -215,22 +269,23 @@ impl GramSystem {
             col_ptr,
             row_idx,
             csc_pos,
+            base: base_val,
         })
     }
 
     /// The size.
-    pub(crate) fn n(&self) -> usize {
+    pub fn n(&self) -> usize {
         self.n
     }
 
     /// The number of structurally nonzero entries (both triangles).
-    pub(crate) fn nnz(&self) -> usize {
+    pub fn nnz(&self) -> usize {
         self.row_idx.len()
     }
 
     /// The weights of term `k` (one per row of `Bₖ`), to fill before
     /// [`assemble`](Self::assemble).
-    pub(crate) fn weights_mut(&mut self, k: usize) -> &mut [f64] {
+    pub fn weights_mut(&mut self, k: usize) -> &mut [f64] {
         let end = self
             .offsets
             .get(k + 1)
@@ -239,15 +294,18 @@ impl GramSystem {
         &mut self.weights[self.offsets[k]..end]
     }
 
-    /// Refills the values from the current weights: `Σₖ Bₖᵀ diag(wₖ) Bₖ + diag(diag)`.
+    /// Refills the values from the current weights: `Σₖ Bₖᵀ diag(wₖ) Bₖ + diag(diag)` (plus the
+    /// fixed matrix of [`from_sparse`](Self::from_sparse)).
     ///
     /// # Panics
-    /// If `diag` does not have `n` values (internal use only).
-    pub(crate) fn assemble(&mut self, diag: &[f64]) {
+    /// If `diag` does not have `n` values.
+    pub fn assemble(&mut self, diag: &[f64]) {
         assert_eq!(diag.len(), self.n);
         let w = &self.weights;
         let ow = self.off_width;
-        if ow == 0 {
+        if !self.base.is_empty() {
+            self.val.copy_from_slice(&self.base);
+        } else if ow == 0 {
             self.val.fill(0.0);
         } else {
             for ((v, src), coef) in self
@@ -265,7 +323,7 @@ impl GramSystem {
         }
         let dw = self.diag_width;
         for (j, (&p, &d)) in self.diag_pos.iter().zip(diag).enumerate() {
-            let mut acc = d;
+            let mut acc = d + self.base.get(p as usize).copied().unwrap_or(0.0);
             for q in j * dw..(j + 1) * dw {
                 acc += w[self.diag_src[q] as usize] * self.diag_coef[q];
             }
@@ -274,22 +332,22 @@ impl GramSystem {
     }
 
     /// The diagonal's positions in the value array.
-    pub(crate) fn diag_positions(&self) -> &[u32] {
+    pub fn diag_positions(&self) -> &[u32] {
         &self.diag_pos
     }
 
     /// Entries per row of the fixed-width layout.
-    pub(crate) fn width(&self) -> usize {
+    pub fn width(&self) -> usize {
         self.width
     }
 
     /// The fixed-width layout: columns and values, `width` per row.
-    pub(crate) fn ell(&self) -> (&[u32], &[f64]) {
+    pub fn ell(&self) -> (&[u32], &[f64]) {
         (&self.idx, &self.val)
     }
 
     /// The diagonal.
-    pub(crate) fn diagonal(&self) -> Vec<f64> {
+    pub fn diagonal(&self) -> Vec<f64> {
         self.diag_pos
             .iter()
             .map(|&s| self.val[s as usize])
@@ -298,21 +356,20 @@ impl GramSystem {
 
     /// The values in the order of the compressed-column pattern of
     /// [`to_sparse`](Self::to_sparse).
-    pub(crate) fn csc_values(&self, out: &mut Vec<f64>) {
+    pub fn csc_values(&self, out: &mut Vec<f64>) {
         out.clear();
         out.extend(self.csc_pos.iter().map(|&p| self.val[p as usize]));
     }
 
-    /// `y = A x` (tests).
-    #[cfg(test)]
-    pub(crate) fn matvec(&self, x: &[f64], y: &mut [f64]) {
+    /// `y = A x`.
+    pub fn matvec(&self, x: &[f64], y: &mut [f64]) {
         let mut d = [0.0];
         self.matvec_dot::<1>(x, y, &mut d);
     }
 
     /// `y = A x` for `K` interleaved vectors (`x[i·K + c]` is entry i of vector c), and
     /// `dots[c] = Σᵢ x[i·K + c] y[i·K + c]` in the same pass.
-    pub(crate) fn matvec_dot<const K: usize>(&self, x: &[f64], y: &mut [f64], dots: &mut [f64; K]) {
+    pub fn matvec_dot<const K: usize>(&self, x: &[f64], y: &mut [f64], dots: &mut [f64; K]) {
         let w = self.width;
         let mut dd = [0.0; K];
         if K == 1 {
@@ -372,7 +429,7 @@ impl GramSystem {
     }
 
     /// The matrix as a faer sparse matrix (for the symbolic analysis of the factorisation).
-    pub(crate) fn to_sparse(&self) -> SparseColMat<usize, f64> {
+    pub fn to_sparse(&self) -> SparseColMat<usize, f64> {
         let sym = SymbolicSparseColMat::new_checked(
             self.n,
             self.n,
@@ -384,6 +441,14 @@ impl GramSystem {
         self.csc_values(&mut v);
         SparseColMat::new(sym, v)
     }
+}
+
+/// The entries `(row, column, position)` of the lower triangle (row ≥ column) of `a`.
+fn lower(a: &SparseColMat<usize, f64>) -> impl Iterator<Item = (usize, usize, usize)> + '_ {
+    let (cp, ri) = (a.symbolic().col_ptr(), a.symbolic().row_idx());
+    (0..a.ncols())
+        .flat_map(move |j| (cp[j]..cp[j + 1]).map(move |p| (ri[p], j, p)))
+        .filter(|&(i, j, _)| i >= j)
 }
 
 #[cfg(test)]
@@ -463,5 +528,16 @@ mod tests {
         }
         assert_eq!(s.diagonal(), (0..4).map(|i| want[i][i]).collect::<Vec<_>>());
         assert!(GramSystem::new(5, &[&b1]).is_err());
+        // the same matrix handed over as a sparse matrix, and its diagonal shifted
+        let mut f = GramSystem::from_sparse(&sp).unwrap();
+        assert_eq!(dense(&f), got);
+        f.assemble(&[1.0; 4]);
+        let shifted = dense(&f);
+        for i in 0..4 {
+            for j in 0..4 {
+                let want = got[i][j] + if i == j { 1.0 } else { 0.0 };
+                assert_eq!(shifted[i][j], want, "({i},{j})");
+            }
+        }
     }
 }
