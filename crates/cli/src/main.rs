@@ -48,6 +48,11 @@ struct Cli {
     /// Silence progress bars and messages on stderr (errors are still printed).
     #[arg(long, short, global = true)]
     quiet: bool,
+    /// Worker threads for assembly, solvers and independent inputs (before the subcommand:
+    /// `stokes --threads 2 denoise …`). Default: RAYON_NUM_THREADS, else every core; 1 runs
+    /// the sequential code. Without the `parallel` feature everything runs on one thread.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
+    threads: Option<u16>,
     #[command(subcommand)]
     command: Command,
 }
@@ -204,6 +209,7 @@ fn main() -> ExitCode {
         Err(code) => return code,
     };
     progress::set_quiet(cli.quiet);
+    set_threads(cli.threads);
     let result = match cli.command {
         Command::Info(a) => info::run(&a),
         Command::Convert(a) => convert::run(&a),
@@ -222,6 +228,20 @@ fn main() -> ExitCode {
         Command::Gallery(a) => gallery::run(&a),
     };
     exit::finish(result, json)
+}
+
+/// Sizes the global thread pool: `--threads N`, else RAYON_NUM_THREADS, else every core (the
+/// pool reads the variable itself).
+fn set_threads(threads: Option<u16>) {
+    #[cfg(feature = "parallel")]
+    if let Some(n) = threads {
+        // fails only when the pool exists already, which it cannot before the first use
+        let _ = rayon::ThreadPoolBuilder::new()
+            .num_threads(usize::from(n))
+            .build_global();
+    }
+    #[cfg(not(feature = "parallel"))]
+    let _ = threads;
 }
 
 /// The error type of the commands: a message for the one-line report.

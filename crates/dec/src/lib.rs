@@ -101,6 +101,7 @@ mod matrix;
 mod named;
 mod operator;
 pub mod ordering;
+pub mod par;
 pub mod solve;
 pub mod spectrum;
 pub mod wedge;

@@ -29,6 +29,8 @@ pub struct SpdSolver {
     solve_mem: MemBuffer,
     /// How many right-hand sides `solve_mem` is sized for.
     solve_cols: usize,
+    /// The parallelism of the factorisations and solves (the thread count at analysis).
+    pub(super) par: Par,
     /// `Ok` while `l_values` holds a valid factor; else the error of the last factorisation.
     state: Result<(), DecError>,
 }
@@ -141,16 +143,18 @@ impl SpdSolver {
             },
         )
         .map_err(la)?;
+        // the thread count at analysis is kept: the scratch is sized for it
+        let par = crate::par::faer_par();
         let factor_req = match f {
             Factorization::Llt => {
-                symbolic.factorize_numeric_llt_scratch::<f64>(PAR, Default::default())
+                symbolic.factorize_numeric_llt_scratch::<f64>(par, Default::default())
             }
             Factorization::Ldlt => {
-                symbolic.factorize_numeric_ldlt_scratch::<f64>(PAR, Default::default())
+                symbolic.factorize_numeric_ldlt_scratch::<f64>(par, Default::default())
             }
         };
         let factor_mem = alloc(factor_req)?;
-        let solve_mem = alloc(symbolic.solve_in_place_scratch::<f64>(1, PAR))?;
+        let solve_mem = alloc(symbolic.solve_in_place_scratch::<f64>(1, par))?;
         let mut l_values = Vec::new();
         l_values
             .try_reserve_exact(symbolic.len_val())
@@ -164,6 +168,7 @@ impl SpdSolver {
             factor_mem,
             solve_mem,
             solve_cols: 1,
+            par,
             state: Err(DecError::LinearAlgebra(
                 "the matrix has not been factorised".into(),
             )),
@@ -223,7 +228,7 @@ impl SpdSolver {
                     a,
                     Side::Lower,
                     LltRegularization::default(),
-                    PAR,
+                    self.par,
                     stack,
                     Default::default(),
                 )
@@ -241,7 +246,7 @@ impl SpdSolver {
                     a,
                     Side::Lower,
                     LdltRegularization::default(),
-                    PAR,
+                    self.par,
                     stack,
                     Default::default(),
                 )
@@ -293,7 +298,7 @@ impl SpdSolver {
     /// failed factorisation.
     pub fn solve(&self, b: &[f64]) -> Result<Vec<f64>, DecError> {
         let mut x = b.to_vec();
-        let mut mem = alloc(self.symbolic.solve_in_place_scratch::<f64>(1, PAR))?;
+        let mut mem = alloc(self.symbolic.solve_in_place_scratch::<f64>(1, self.par))?;
         self.solve_with(
             MatMut::from_column_major_slice_mut(&mut x, b.len(), 1),
             &mut mem,
@@ -328,13 +333,14 @@ impl SpdSolver {
             &self.state,
             b,
             &mut self.solve_mem,
+            self.par,
         )
     }
 
     /// Grows the cached solve scratch to `k` right-hand sides.
     fn ensure_solve_cols(&mut self, k: usize) -> Result<(), DecError> {
         if k > self.solve_cols {
-            self.solve_mem = alloc(self.symbolic.solve_in_place_scratch::<f64>(k, PAR))?;
+            self.solve_mem = alloc(self.symbolic.solve_in_place_scratch::<f64>(k, self.par))?;
             self.solve_cols = k;
         }
         Ok(())
@@ -354,6 +360,7 @@ impl SpdSolver {
             &self.state,
             b,
             mem,
+            self.par,
         )
     }
 }
@@ -367,6 +374,7 @@ fn solve_factor(
     state: &Result<(), DecError>,
     mut b: MatMut<'_, f64>,
     mem: &mut MemBuffer,
+    par: Par,
 ) -> Result<(), DecError> {
     let n = symbolic.nrows();
     check_len("right-hand side", n, b.nrows())?;
@@ -392,13 +400,13 @@ fn solve_factor(
         Factorization::Llt => LltRef::new(symbolic, l_values).solve_in_place_with_conj(
             Conj::No,
             b.as_mut(),
-            PAR,
+            par,
             stack,
         ),
         Factorization::Ldlt => LdltRef::new(symbolic, l_values).solve_in_place_with_conj(
             Conj::No,
             b.as_mut(),
-            PAR,
+            par,
             stack,
         ),
     }

@@ -24,9 +24,10 @@
 //! The factorisations are faer 0.24's: an approximate minimum degree (AMD) fill-reducing
 //! ordering, then a supernodal or simplicial kernel as faer's automatic threshold chooses
 //! (a 100 × 100 grid gets the simplicial one; the meshes of 50 000 unknowns and more that
-//! were measured all got the supernodal one, 5–35× faster there than simplicial). Everything runs sequentially (`Par::Seq`):
-//! faer parallelises sparse Cholesky only inside dense blocks, and on the machines measured
-//! this was slower than one thread.
+//! were measured all got the supernodal one, 5–35× faster there than simplicial). With the
+//! `parallel` feature and more than one thread ([`crate::par`]) the factorisations and solves
+//! use faer's `Par::rayon` (parallel inside the dense supernodal blocks); with one thread,
+//! `Par::Seq`, the sequential code. A solver keeps the thread count of its analysis.
 
 use crate::DecError;
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
@@ -42,9 +43,6 @@ use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat, Symbolic
 use faer::{Conj, MatMut, Par, Side};
 use std::borrow::Cow;
 use std::fmt;
-
-/// The parallelism of every factorisation and solve here (see the module documentation).
-const PAR: Par = Par::Seq;
 
 /// "No index" in the index maps.
 const NONE: usize = usize::MAX;

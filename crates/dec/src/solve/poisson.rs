@@ -313,7 +313,11 @@ impl PoissonSolver {
                 *r -= c * wi;
             }
         }
-        let mut mem = alloc(self.solver.symbolic.solve_in_place_scratch::<f64>(1, PAR))?;
+        let mut mem = alloc(
+            self.solver
+                .symbolic
+                .solve_in_place_scratch::<f64>(1, self.solver.par),
+        )?;
         let mut x = rhs.clone();
         self.solver
             .solve_with(MatMut::from_column_major_slice_mut(&mut x, n, 1), &mut mem)?;

@@ -84,7 +84,7 @@ pub(super) fn project<T: Scalar>(
                 defl.k.adjoint(),
                 mw.as_ref(),
                 one(),
-                PAR,
+                par(),
             );
             c
         });
@@ -96,7 +96,7 @@ pub(super) fn project<T: Scalar>(
                 v.adjoint(),
                 mw.as_ref(),
                 one(),
-                PAR,
+                par(),
             );
             c
         });
@@ -107,11 +107,11 @@ pub(super) fn project<T: Scalar>(
                 defl.k.as_ref(),
                 c.as_ref(),
                 -one::<T>(),
-                PAR,
+                par(),
             );
         }
         if let Some(c) = cv {
-            matmul(w.rb_mut(), Accum::Add, v, c.as_ref(), -one::<T>(), PAR);
+            matmul(w.rb_mut(), Accum::Add, v, c.as_ref(), -one::<T>(), par());
             if let Some(acc) = acc.as_mut() {
                 for jj in 0..b {
                     for ii in 0..v.ncols() {
@@ -140,7 +140,7 @@ pub(super) fn cholesky_qr<T: Scalar>(w: &mut Mat<T>, mass: &MassOp<T>) -> Option
             w.adjoint(),
             mw.as_ref(),
             one(),
-            PAR,
+            par(),
         );
         let g = Mat::<T>::from_fn(b, b, |i, j| {
             T::from_re(0.5) * (g[(i, j)] + g[(j, i)].conjugate())
@@ -159,7 +159,7 @@ pub(super) fn cholesky_qr<T: Scalar>(w: &mut Mat<T>, mass: &MassOp<T>) -> Option
         faer::linalg::triangular_solve::solve_upper_triangular_in_place(
             r.as_ref(),
             rinv.as_mut(),
-            PAR,
+            par(),
         );
         matmul(
             tmp.as_mut(),
@@ -167,7 +167,7 @@ pub(super) fn cholesky_qr<T: Scalar>(w: &mut Mat<T>, mass: &MassOp<T>) -> Option
             w.as_ref(),
             rinv.as_ref(),
             one(),
-            PAR,
+            par(),
         );
         w.copy_from(&tmp);
         let mut t2 = Mat::<T>::zeros(b, b);
@@ -177,7 +177,7 @@ pub(super) fn cholesky_qr<T: Scalar>(w: &mut Mat<T>, mass: &MassOp<T>) -> Option
             r.as_ref(),
             total.as_ref(),
             one(),
-            PAR,
+            par(),
         );
         total = t2;
     }
@@ -351,7 +351,7 @@ pub(super) fn krylov_schur<T: Scalar>(
                 v.get(.., 0..m),
                 q.get(.., 0..nev),
                 one(),
-                PAR,
+                par(),
             );
             return Ok(KrylovResult {
                 x,
@@ -382,7 +382,7 @@ pub(super) fn krylov_schur<T: Scalar>(
             v.get(.., 0..m),
             qp,
             one(),
-            PAR,
+            par(),
         );
         v.get_mut(.., 0..p).copy_from(&tmp);
         let next = v.get(.., m..m + b).to_owned();
@@ -394,7 +394,7 @@ pub(super) fn krylov_schur<T: Scalar>(
             h.get(m..m + b, 0..m),
             qp,
             one(),
-            PAR,
+            par(),
         );
         h.fill(T::from_re(0.0));
         for i in 0..p {
@@ -428,9 +428,9 @@ pub(super) fn dense_eigen<T: Scalar>(
         .llt(Side::Lower)
         .map_err(|_| DecError::NotPositiveDefinite { pivot: 0, n })?;
     let l = llt.L().to_owned();
-    faer::linalg::triangular_solve::solve_lower_triangular_in_place(l.as_ref(), ad.as_mut(), PAR);
+    faer::linalg::triangular_solve::solve_lower_triangular_in_place(l.as_ref(), ad.as_mut(), par());
     let mut c = ad.adjoint().to_owned();
-    faer::linalg::triangular_solve::solve_lower_triangular_in_place(l.as_ref(), c.as_mut(), PAR);
+    faer::linalg::triangular_solve::solve_lower_triangular_in_place(l.as_ref(), c.as_mut(), par());
     let c = Mat::<T>::from_fn(n, n, |i, j| {
         T::from_re(0.5) * (c[(i, j)] + c[(j, i)].conjugate())
     });
@@ -438,7 +438,7 @@ pub(super) fn dense_eigen<T: Scalar>(
     let s = evd.S().column_vector();
     let values = (0..n).map(|i| s[i].re()).collect();
     let mut x = evd.U().to_owned();
-    faer::linalg::triangular_solve::solve_upper_triangular_in_place(l.adjoint(), x.as_mut(), PAR);
+    faer::linalg::triangular_solve::solve_upper_triangular_in_place(l.adjoint(), x.as_mut(), par());
     Ok((values, x))
 }
 
@@ -458,7 +458,7 @@ pub(super) fn finish<T: Scalar>(
         a.as_ref(),
         x.as_ref(),
         one(),
-        PAR,
+        par(),
     );
     let mx = mass.apply_owned(x.as_ref());
     let mut values = Vec::with_capacity(k);

@@ -88,8 +88,11 @@ use faer::sparse::{SparseColMat, SparseColMatRef, Triplet};
 use faer::{Accum, Conj, Mat, MatMut, MatRef, Par, Side, c64};
 use std::ops::{Add, Mul, Neg, Sub};
 
-/// Everything here runs on one thread (as the solve layer does).
-const PAR: Par = Par::Seq;
+/// The parallelism of the dense products and the complex factorisation: faer's `Par::rayon`
+/// with several threads ([`crate::par`]), `Par::Seq` with one.
+fn par() -> Par {
+    crate::par::faer_par()
+}
 
 /// Problems up to this size are solved densely by [`EigenMethod::Auto`].
 const DENSE_BELOW: usize = 96;
@@ -268,7 +271,7 @@ impl MassMatrix {
                     s.as_ref(),
                     MatRef::from_column_major_slice(x, x.len(), 1),
                     1.0,
-                    PAR,
+                    par(),
                 );
                 y.col_as_slice(0).to_vec()
             }

@@ -69,7 +69,7 @@ impl<T: Scalar> MassOp<T> {
                 }
             }
             MassOp::Sparse(s) => {
-                sparse_dense_matmul(out, Accum::Replace, s.as_ref(), x, one(), PAR);
+                sparse_dense_matmul(out, Accum::Replace, s.as_ref(), x, one(), par());
             }
         }
     }
@@ -253,7 +253,7 @@ impl HermitianCholesky {
         .map_err(la)?;
         let mut values = vec![c64::new(0.0, 0.0); symbolic.len_val()];
         let mut fmem = MemBuffer::try_new(
-            symbolic.factorize_numeric_llt_scratch::<c64>(PAR, Default::default()),
+            symbolic.factorize_numeric_llt_scratch::<c64>(par(), Default::default()),
         )
         .map_err(|_| DecError::LinearAlgebra("out of memory".into()))?;
         symbolic
@@ -262,7 +262,7 @@ impl HermitianCholesky {
                 a.as_ref(),
                 Side::Lower,
                 LltRegularization::default(),
-                PAR,
+                par(),
                 MemStack::new(&mut fmem),
                 Default::default(),
             )
@@ -271,7 +271,7 @@ impl HermitianCholesky {
                     DecError::NotPositiveDefinite { pivot: index, n }
                 }
             })?;
-        let mem = MemBuffer::try_new(symbolic.solve_in_place_scratch::<c64>(1, PAR))
+        let mem = MemBuffer::try_new(symbolic.solve_in_place_scratch::<c64>(1, par()))
             .map_err(|_| DecError::LinearAlgebra("out of memory".into()))?;
         Ok(HermitianCholesky {
             symbolic,
@@ -285,15 +285,17 @@ impl HermitianCholesky {
 impl Factor<c64> for HermitianCholesky {
     fn solve(&mut self, mut x: MatMut<'_, c64>) -> Result<(), DecError> {
         if x.ncols() > self.cols {
-            self.mem =
-                MemBuffer::try_new(self.symbolic.solve_in_place_scratch::<c64>(x.ncols(), PAR))
-                    .map_err(|_| DecError::LinearAlgebra("out of memory".into()))?;
+            self.mem = MemBuffer::try_new(
+                self.symbolic
+                    .solve_in_place_scratch::<c64>(x.ncols(), par()),
+            )
+            .map_err(|_| DecError::LinearAlgebra("out of memory".into()))?;
             self.cols = x.ncols();
         }
         LltRef::new(&self.symbolic, &self.values).solve_in_place_with_conj(
             Conj::No,
             x.rb_mut(),
-            PAR,
+            par(),
             MemStack::new(&mut self.mem),
         );
         for j in 0..x.ncols() {
