@@ -13,8 +13,9 @@
 //! diagonal), so the product `A x` and the preconditioners run branch-free loops. A
 //! compressed-column copy of the pattern serves the sparse Cholesky factorisation.
 
-use crate::{DecError, Matrix};
+use crate::{DecError, Matrix, par};
 use faer::sparse::{SparseColMat, SymbolicSparseColMat};
+use std::ops::Range;
 
 /// A fixed-pattern symmetric matrix `Σₖ Bₖᵀ diag(wₖ) Bₖ + diag(d)` (see the module
 /// documentation).
@@ -370,15 +371,40 @@ impl GramSystem {
     /// `y = A x` for `K` interleaved vectors (`x[i·K + c]` is entry i of vector c), and
     /// `dots[c] = Σᵢ x[i·K + c] y[i·K + c]` in the same pass.
     pub fn matvec_dot<const K: usize>(&self, x: &[f64], y: &mut [f64], dots: &mut [f64; K]) {
+        let blocks = par::chunks(self.n, par::parts(self.n, 8192));
+        let parts = par::for_blocks(&blocks, K, [y], |_, rows, [y]| {
+            self.matvec_dot_rows::<K>(rows, x, y)
+        });
+        let mut dd = [0.0; K];
+        for p in &parts {
+            for c in 0..K {
+                dd[c] += p[c];
+            }
+        }
+        *dots = dd;
+    }
+
+    /// [`matvec_dot`](Self::matvec_dot) on the rows `rows` (`y`: their part); returns the
+    /// partial dot products.
+    fn matvec_dot_rows<const K: usize>(
+        &self,
+        rows: Range<usize>,
+        x: &[f64],
+        y: &mut [f64],
+    ) -> [f64; K] {
         let w = self.width;
+        let (idx, val) = (
+            &self.idx[rows.start * w..rows.end * w],
+            &self.val[rows.start * w..rows.end * w],
+        );
+        let (s, len) = (rows.start, rows.len());
         let mut dd = [0.0; K];
         if K == 1 {
             // two rows at a time: two independent accumulation chains
-            let pairs = self.n / 2;
-            let (idx, val) = (&self.idx[..2 * pairs * w], &self.val[..2 * pairs * w]);
-            for (j2, ((cols, vals), yj)) in idx
+            let pairs = len / 2;
+            for (j2, ((cols, vals), yj)) in idx[..2 * pairs * w]
                 .chunks_exact(2 * w)
-                .zip(val.chunks_exact(2 * w))
+                .zip(val[..2 * pairs * w].chunks_exact(2 * w))
                 .zip(y.chunks_exact_mut(2))
                 .enumerate()
             {
@@ -391,24 +417,22 @@ impl GramSystem {
                 }
                 yj[0] = a0;
                 yj[1] = a1;
-                dd[0] += a0 * x[2 * j2] + a1 * x[2 * j2 + 1];
+                dd[0] += a0 * x[s + 2 * j2] + a1 * x[s + 2 * j2 + 1];
             }
-            if self.n % 2 == 1 {
-                let j = self.n - 1;
+            if len % 2 == 1 {
+                let j = len - 1;
                 let mut a = 0.0;
                 for p in j * w..(j + 1) * w {
-                    a += self.val[p] * x[self.idx[p] as usize];
+                    a += val[p] * x[idx[p] as usize];
                 }
                 y[j] = a;
-                dd[0] += a * x[j];
+                dd[0] += a * x[s + j];
             }
-            *dots = dd;
-            return;
+            return dd;
         }
-        for (j, ((cols, vals), yj)) in self
-            .idx
+        for (j, ((cols, vals), yj)) in idx
             .chunks_exact(w)
-            .zip(self.val.chunks_exact(w))
+            .zip(val.chunks_exact(w))
             .zip(y.chunks_exact_mut(K))
             .enumerate()
         {
@@ -419,13 +443,13 @@ impl GramSystem {
                     acc[c] += a * xi[c];
                 }
             }
-            let xj = &x[K * j..K * j + K];
+            let xj = &x[K * (s + j)..K * (s + j) + K];
             yj.copy_from_slice(&acc);
             for c in 0..K {
                 dd[c] += acc[c] * xj[c];
             }
         }
-        *dots = dd;
+        dd
     }
 
     /// The matrix as a faer sparse matrix (for the symbolic analysis of the factorisation).

@@ -19,8 +19,12 @@
 use super::gram::GramSystem;
 use super::ic0::Ic0;
 use super::{SolveStats, SpdSolver, SystemSolver};
-use crate::DecError;
+use crate::{DecError, par};
 use faer::MatMut;
+
+/// Rows per thread below which the iteration does not split: smaller blocks cost more in
+/// synchronisation than they gain.
+const GRAIN: usize = 8192;
 
 /// The preconditioner of [`Pcg`].
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -50,6 +54,8 @@ pub struct Pcg {
     inv_diag: Vec<f64>,
     work: Work,
     col: Vec<f64>,
+    /// Rows per block of the block-Jacobi IC(0), at least ([`GRAIN`]; tests lower it).
+    grain: usize,
 }
 
 impl std::fmt::Debug for Pcg {
@@ -70,6 +76,7 @@ impl Pcg {
             rtol,
             max_iterations,
             preconditioner,
+            grain: GRAIN,
             ..Default::default()
         }
     }
@@ -160,7 +167,9 @@ impl SystemSolver for Pcg {
         }
         self.ic0_ok = false;
         if self.preconditioner == Preconditioner::IncompleteCholesky {
-            let f = self.ic0.get_or_insert_with(|| Ic0::new(a));
+            let f = self
+                .ic0
+                .get_or_insert_with(|| Ic0::new(a, par::parts(a.n(), self.grain)));
             self.ic0_ok = f.factor(a);
         }
         self.inv_diag.clear();
@@ -319,6 +328,7 @@ fn cg<const K: usize>(
         // every entry is written before it is read
         v.resize(n * K, 0.0);
     }
+    let blocks = par::chunks(n, par::parts(n, GRAIN));
     interleave::<K>(x, &mut w.x);
     interleave::<K>(b, &mut w.b);
     let bmb = pre.apply::<K>(&w.b, &mut w.z, n)?;
@@ -346,17 +356,24 @@ fn cg<const K: usize>(
                     0.0
                 }
             });
-            for (((xc, pc), rc), qc) in
-                w.x.chunks_exact_mut(K)
-                    .zip(w.p.chunks_exact(K))
-                    .zip(w.r.chunks_exact_mut(K))
-                    .zip(w.q.chunks_exact(K))
-            {
-                for c in 0..K {
-                    xc[c] += step[c] * pc[c];
-                    rc[c] -= step[c] * qc[c];
+            let (p, q) = (&w.p, &w.q);
+            par::for_blocks(&blocks, K, [&mut w.x, &mut w.r], |_, rows, [x, r]| {
+                let (p, q) = (
+                    &p[rows.start * K..rows.end * K],
+                    &q[rows.start * K..rows.end * K],
+                );
+                for (((xc, pc), rc), qc) in x
+                    .chunks_exact_mut(K)
+                    .zip(p.chunks_exact(K))
+                    .zip(r.chunks_exact_mut(K))
+                    .zip(q.chunks_exact(K))
+                {
+                    for c in 0..K {
+                        xc[c] += step[c] * pc[c];
+                        rc[c] -= step[c] * qc[c];
+                    }
                 }
-            }
+            });
             let rz_new = pre.apply::<K>(&w.r, &mut w.z, n)?;
             for c in 0..K {
                 if !(pq[c] > 0.0) || rz_new[c] <= target[c] {
@@ -379,11 +396,17 @@ fn cg<const K: usize>(
                 break;
             }
             let on: [f64; K] = std::array::from_fn(|c| if active[c] { 1.0 } else { 0.0 });
-            for (pc, zc) in w.p.chunks_exact_mut(K).zip(w.z.chunks_exact(K)) {
-                for c in 0..K {
-                    pc[c] = on[c] * zc[c] + beta[c] * pc[c];
+            let z = &w.z;
+            par::for_blocks(&blocks, K, [&mut w.p], |_, rows, [p]| {
+                for (pc, zc) in p
+                    .chunks_exact_mut(K)
+                    .zip(z[rows.start * K..rows.end * K].chunks_exact(K))
+                {
+                    for c in 0..K {
+                        pc[c] = on[c] * zc[c] + beta[c] * pc[c];
+                    }
                 }
-            }
+            });
         }
     }
     deinterleave::<K>(&w.x, x);
@@ -489,21 +512,30 @@ fn cg_eisenstat<const K: usize>(
                 0.0
             }
         });
-        let mut rho_new = [0.0; K];
-        for ((((yc, pc), rc), qc), &dk) in
-            w.b.chunks_exact_mut(K)
-                .zip(w.p.chunks_exact(K))
-                .zip(w.r.chunks_exact_mut(K))
-                .zip(w.q.chunks_exact(K))
-                .zip(&f.d)
-        {
-            for c in 0..K {
-                yc[c] += step[c] * pc[c];
-                let r = rc[c] - step[c] * qc[c];
-                rc[c] = r;
-                rho_new[c] += r * r * dk;
+        let (p, q) = (&w.p, &w.q);
+        let parts = par::for_blocks(f.blocks(), K, [&mut w.b, &mut w.r], |_, rows, [y, r]| {
+            let mut rho_new = [0.0; K];
+            let (p, q) = (
+                &p[rows.start * K..rows.end * K],
+                &q[rows.start * K..rows.end * K],
+            );
+            for ((((yc, pc), rc), qc), &dk) in y
+                .chunks_exact_mut(K)
+                .zip(p.chunks_exact(K))
+                .zip(r.chunks_exact_mut(K))
+                .zip(q.chunks_exact(K))
+                .zip(&f.d[rows])
+            {
+                for c in 0..K {
+                    yc[c] += step[c] * pc[c];
+                    let r = rc[c] - step[c] * qc[c];
+                    rc[c] = r;
+                    rho_new[c] += r * r * dk;
+                }
             }
-        }
+            rho_new
+        });
+        let rho_new = super::ic0::sum(&parts);
         for c in 0..K {
             if !(pq[c] > 0.0) || rho_new[c] <= target[c] {
                 active[c] = false;
@@ -608,6 +640,83 @@ mod tests {
                 .unwrap();
             assert!(s.converged && s.iterations <= 2);
             assert!(s.relative_residual.unwrap() < 1e-10);
+        }
+    }
+
+    /// The iterates of `Pcg` on `sys` from zero (3 right-hand sides), `grain` rows per block.
+    fn iterate(sys: &GramSystem, p: Preconditioner, grain: usize) -> (Vec<Vec<f64>>, SolveStats) {
+        let n = sys.n();
+        let b: Vec<Vec<f64>> = (0..3).map(|c| rhs(n, 40 + c as u64)).collect();
+        let mut cg = Pcg::new(1e-9, 2000, p);
+        cg.grain = grain;
+        cg.refactor(sys).unwrap();
+        let mut x = vec![vec![0.0; n]; 3];
+        let s = cg.solve(sys, &b, &mut x).unwrap();
+        assert!(s.converged);
+        (x, s)
+    }
+
+    #[cfg(feature = "parallel")]
+    #[test]
+    fn parallel_iterations_agree_with_the_sequential_ones() {
+        let pool = |k| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(k)
+                .build()
+                .unwrap()
+        };
+        let five = GramSystem::from_sparse(&grid(150, 4.01)).unwrap();
+        for p in [Preconditioner::IncompleteCholesky, Preconditioner::Jacobi] {
+            // one thread: one block, the sequential code
+            let (x1, s1) = pool(1).install(|| iterate(&five, p, 64));
+            for threads in [2, 3] {
+                let (x2, s2) = pool(threads).install(|| iterate(&five, p, 64));
+                // reproducible bit for bit with a fixed thread count
+                let (x3, _) = pool(threads).install(|| iterate(&five, p, 64));
+                assert_eq!(x2, x3);
+                // the block-Jacobi IC(0) needs a few more iterations, not many
+                assert!(
+                    s2.iterations <= s1.iterations + s1.iterations / 4 + 2,
+                    "{s1:?} {s2:?}"
+                );
+                assert!(s2.relative_residual.unwrap() < 1e-7);
+                for c in 0..3 {
+                    let scale = x1[c].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                    let e = x1[c]
+                        .iter()
+                        .zip(&x2[c])
+                        .fold(0.0f64, |m, (u, v)| m.max((u - v).abs()));
+                    assert!(e <= 1e-6 * scale, "{p:?} {threads}: {e:e}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn block_jacobi_ic0_solves_with_and_without_fill() {
+        // several blocks on one thread (the blocks, not the threads, change the method)
+        let five = GramSystem::from_sparse(&grid(40, 4.3)).unwrap();
+        let (x1, s1) = iterate(&five, Preconditioner::IncompleteCholesky, 1 << 20);
+        let ic0 = Ic0::new(&five, 5);
+        assert_eq!(ic0.blocks().len(), 5);
+        assert!(ic0.no_fill());
+        let n = five.n();
+        let b: Vec<Vec<f64>> = (0..3).map(|c| rhs(n, 40 + c as u64)).collect();
+        for parts in [2, 5] {
+            let mut cg = Pcg::new(1e-9, 2000, Preconditioner::IncompleteCholesky);
+            cg.ic0 = Some(Ic0::new(&five, parts));
+            cg.refactor(&five).unwrap();
+            let mut x = vec![vec![0.0; n]; 3];
+            let s = cg.solve(&five, &b, &mut x).unwrap();
+            assert!(s.converged && s.relative_residual.unwrap() < 1e-7);
+            assert!(s.iterations >= s1.iterations);
+            for c in 0..3 {
+                let e = x[c]
+                    .iter()
+                    .zip(&x1[c])
+                    .fold(0.0f64, |m, (u, v)| m.max((u - v).abs()));
+                assert!(e < 1e-6, "{parts}: {e:e}");
+            }
         }
     }
 
