@@ -68,10 +68,11 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("threads_cotan_1m");
     g.sample_size(20);
     for threads in [1, 2] {
-        pool(threads).install(|| {
-            g.bench_function(format!("{threads} threads"), |b| {
-                b.iter(|| cotan::assemble(mesh.num_vertices(), mesh.positions(), &tris))
-            });
+        let pool = pool(threads);
+        g.bench_function(format!("{threads} threads"), |b| {
+            b.iter(|| {
+                pool.install(|| cotan::assemble(mesh.num_vertices(), mesh.positions(), &tris))
+            })
         });
     }
     g.finish();
@@ -98,9 +99,10 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("threads_factor_solve_torus_250k");
     g.sample_size(10);
     for threads in [1, 2] {
-        pool(threads).install(|| {
-            g.bench_function(format!("{threads} threads"), |bench| {
-                bench.iter(|| {
+        let pool = pool(threads);
+        g.bench_function(format!("{threads} threads"), |bench| {
+            bench.iter(|| {
+                pool.install(|| {
                     let s = SpdSolver::with_ordering(
                         &m_plus_tl,
                         Factorization::Llt,
@@ -109,7 +111,7 @@ fn bench(c: &mut Criterion) {
                     .expect("factor");
                     black_box(s.solve(&b).expect("solve"))
                 })
-            });
+            })
         });
     }
     g.finish();
@@ -120,10 +122,10 @@ fn bench(c: &mut Criterion) {
     g.sample_size(10);
     g.measurement_time(Duration::from_secs(20));
     for threads in [1, 2] {
-        pool(threads).install(|| {
-            g.bench_function(format!("{threads} threads"), |bench| {
-                bench.iter(|| smallest_eigenpairs(&l, &m, 20, &EigenOptions::default()))
-            });
+        let pool = pool(threads);
+        g.bench_function(format!("{threads} threads"), |bench| {
+            bench
+                .iter(|| pool.install(|| smallest_eigenpairs(&l, &m, 20, &EigenOptions::default())))
         });
     }
     g.finish();
@@ -138,15 +140,20 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("threads_pcg_grid_512");
     g.sample_size(10);
     for threads in [1, 2] {
-        pool(threads).install(|| {
+        let pool = pool(threads);
+        // the blocks of IC(0) follow the thread count at its analysis
+        let mut cg = pool.install(|| {
             let mut cg = Pcg::new(1e-6, 5000, Preconditioner::IncompleteCholesky);
             cg.refactor(&sys).expect("IC(0)");
-            g.bench_function(format!("{threads} threads"), |bench| {
-                bench.iter(|| {
+            cg
+        });
+        g.bench_function(format!("{threads} threads"), |bench| {
+            bench.iter(|| {
+                pool.install(|| {
                     let mut x = vec![vec![0.0; a.nrows()]];
                     black_box(cg.solve(&sys, &rhs, &mut x).expect("solve"))
                 })
-            });
+            })
         });
     }
     g.finish();

@@ -23,10 +23,10 @@ fn bench(c: &mut Criterion) {
             .num_threads(threads)
             .build()
             .expect("a thread pool");
-        pool.install(|| {
-            g.bench_function(format!("{threads} threads"), |b| {
-                b.iter(|| images::restore(&noisy, None, &options, |_| {}).expect("restore"))
-            });
+        g.bench_function(format!("{threads} threads"), |b| {
+            b.iter(|| {
+                pool.install(|| images::restore(&noisy, None, &options, |_| {}).expect("restore"))
+            })
         });
     }
     g.finish();
