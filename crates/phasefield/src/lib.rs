@@ -112,7 +112,9 @@ pub mod images;
 mod linear;
 pub mod mesh;
 mod model;
+pub mod operators;
 pub mod segment;
+mod star_variance;
 pub mod surfaces;
 pub mod synthetic;
 
@@ -122,3 +124,4 @@ pub use model::{
     Alpha, AtModel, DEFAULT_ALPHA, DEFAULT_EPSILONS, DEFAULT_LAMBDA, Energy, EnergyRecord, Event,
     Report, Schedule, StageRecord, Step, Variant,
 };
+pub use operators::AtDimension;

@@ -1,18 +1,22 @@
-//! The discrete Ambrosio–Tortorelli model on any 2-complex of the calculus.
+//! The discrete Ambrosio–Tortorelli model on any complex of the calculus, in dimension 1, 2
+//! or 3.
 
 use crate::PhaseFieldError;
 use crate::error::positive;
 use crate::gram::GramSystem;
 use crate::linear::{LinearSolver, SolverStrategy, SystemStats};
+use crate::operators::AtDimension;
+use crate::star_variance::StarVariance;
 use std::time::Instant;
-use stokes_dec::{Calculus, D0, D1, D2, Dim2, Geometry, Matrix};
+use stokes_dec::{Calculus, Dim2, Geometry, Matrix};
 
 /// Where the unknowns live.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum Variant {
-    /// AT^{2,0}: u (and the data g) a primal 2-form per channel, v a primal 0-form; the
-    /// cross term uses δ₂u on edges and M01 v. Seed 002's main formulation; on an image the
-    /// pixels are the 2-cells.
+    /// AT^{n,0} on an n-complex (named for n = 2): u (and the data g) a primal n-form per
+    /// channel, v a primal 0-form; the cross term uses δₙu on the (n−1)-cells and M₀,ₙ₋₁ v,
+    /// the mean of v over their vertices (M01 when n = 2). Foare, Lachaud and Talbot's main
+    /// formulation; on an image the pixels are the 2-cells, on a volume the voxels the 3-cells.
     #[default]
     U2V0,
     /// AT^{0,1}: u a primal 0-form per channel, v a primal 1-form; the cross term uses d₀u
@@ -22,10 +26,16 @@ pub enum Variant {
 }
 
 impl Variant {
-    /// The degree of the cells u lives on (2 or 0).
+    /// The degree of the cells u lives on in 2-D (2 or 0); see
+    /// [`u_degree_in`](Self::u_degree_in) for other dimensions.
     pub fn u_degree(self) -> usize {
+        self.u_degree_in(2)
+    }
+
+    /// The degree of the cells u lives on in an n-complex (n or 0).
+    pub fn u_degree_in(self, n: usize) -> usize {
         match self {
-            Variant::U2V0 => 2,
+            Variant::U2V0 => n,
             Variant::U0V1 => 0,
         }
     }
@@ -341,15 +351,6 @@ impl Rows {
     }
 }
 
-fn diag_of(m: &Matrix, what: &'static str) -> Result<Vec<f64>, PhaseFieldError> {
-    m.diagonal()
-        .map(<[f64]>::to_vec)
-        .ok_or_else(|| PhaseFieldError::Unsupported {
-            variant: "any",
-            reason: format!("the Hodge star {what} is not diagonal"),
-        })
-}
-
 /// The Ambrosio–Tortorelli functional AT_ε on a 2-complex, and its minimisation by
 /// alternating linear solves (see the crate documentation for the exact equations).
 ///
@@ -373,8 +374,8 @@ fn diag_of(m: &Matrix, what: &'static str) -> Result<Vec<f64>, PhaseFieldError> 
 /// // v is low on the vertices of the edge column x = 8, high far from it
 /// assert!(at.v()[8 + 17 * 8] < 0.2 && at.v()[2 + 17 * 8] > 0.8);
 /// ```
-pub struct AtModel<'c, G: Geometry> {
-    calc: &'c Calculus<G, Dim2>,
+pub struct AtModel<'c, G: Geometry, N: AtDimension = Dim2> {
+    calc: &'c Calculus<G, N>,
     variant: Variant,
     g: Vec<Vec<f64>>,
     u: Vec<Vec<f64>>,
@@ -396,6 +397,9 @@ pub struct AtModel<'c, G: Geometry> {
     sys_v: GramSystem,
     solver_u: LinearSolver,
     solver_v: LinearSolver,
+    /// AT^{0,1} off cubical grids: the star-variance regularity of v, solved matrix-free
+    /// (then `sys_v` and `v_grad` are unused).
+    star_variance: Option<StarVariance>,
     /// (ε, λ) of the last v-system assembly.
     last_params: Option<(f64, f64)>,
     /// M01 v (u2v0) or v (u0v1) on edges, kept in step with v.
@@ -406,7 +410,7 @@ pub struct AtModel<'c, G: Geometry> {
     rhs_u: Vec<Vec<f64>>,
 }
 
-impl<G: Geometry> std::fmt::Debug for AtModel<'_, G> {
+impl<G: Geometry, N: AtDimension> std::fmt::Debug for AtModel<'_, G, N> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("AtModel")
             .field("variant", &self.variant)
@@ -419,7 +423,7 @@ impl<G: Geometry> std::fmt::Debug for AtModel<'_, G> {
     }
 }
 
-impl<'c, G: Geometry> AtModel<'c, G> {
+impl<'c, G: Geometry, N: AtDimension> AtModel<'c, G, N> {
     /// Sets up the model: builds the operators, analyses the two sparsity patterns, and
     /// starts from u = g, v = 1. `data` holds one vector per channel (1 for grey, 3 for RGB,
     /// any number for vector-valued data such as normals) on the u-cells.
@@ -432,7 +436,7 @@ impl<'c, G: Geometry> AtModel<'c, G> {
     /// closed (see [`Variant::U0V1`]); whatever the calculus reports building its operators
     /// ([`PhaseFieldError::Dec`]: a degenerate cell or dual cell, say).
     pub fn new(
-        calc: &'c Calculus<G, Dim2>,
+        calc: &'c Calculus<G, N>,
         variant: Variant,
         data: &[Vec<f64>],
         alpha: Alpha,
@@ -446,7 +450,7 @@ impl<'c, G: Geometry> AtModel<'c, G> {
     /// As [`new`](Self::new), plus [`PhaseFieldError::NonPositive`] for a non-positive solver
     /// tolerance.
     pub fn with_solver(
-        calc: &'c Calculus<G, Dim2>,
+        calc: &'c Calculus<G, N>,
         variant: Variant,
         data: &[Vec<f64>],
         alpha: Alpha,
@@ -456,8 +460,9 @@ impl<'c, G: Geometry> AtModel<'c, G> {
             positive("solver tolerance", solver.rtol())?;
         }
         let geo = calc.geometry();
-        let (n0, n1, n2) = (geo.num_cells(0), geo.num_cells(1), geo.num_cells(2));
-        let nu = if variant == Variant::U2V0 { n2 } else { n0 };
+        let n = N::N;
+        let (n0, n1, ntop) = (geo.num_cells(0), geo.num_cells(1), geo.num_cells(n));
+        let nu = if variant == Variant::U2V0 { ntop } else { n0 };
         if data.is_empty() {
             return Err(PhaseFieldError::InvalidParameter {
                 name: "data",
@@ -511,76 +516,61 @@ impl<'c, G: Geometry> AtModel<'c, G> {
                 a
             }
         };
-        let star0 = diag_of(calc.star::<D0>()?.matrix(), "⋆0")?;
-        let star1 = diag_of(calc.star::<D1>()?.matrix(), "⋆1")?;
-        let star2 = diag_of(calc.star::<D2>()?.matrix(), "⋆2")?;
-        let d0 = calc.d::<D0>()?;
+        let ops = N::operators(calc)?;
+        let star0 = &ops.stars[0];
+        let star1 = &ops.stars[1];
         let (alpha_star, grad_u, cross_w, m01, v_grad, star_v, sys_u, sys_v);
+        let mut star_variance = None;
         match variant {
             Variant::U2V0 => {
-                let delta2 = calc.codifferential::<D2>()?;
-                let m = calc.m01()?;
-                // Natural (Neumann) boundary: δ₂u on a boundary edge is not a difference of
-                // two cells, so boundary edges carry no cross term.
-                let mut w = star1.clone();
+                // AT^{n,0}: u on n-cells, its gradient δₙu on (n−1)-cells, where v enters
+                // through the mean M₀,ₙ₋₁ v. Natural (Neumann) boundary: δₙu on a boundary
+                // (n−1)-cell is not a difference of two cells, so it carries no cross term.
+                let mut w = ops.stars[n - 1].clone();
                 for e in geo.boundary_facets() {
                     w[e] = 0.0;
                 }
-                alpha_star = alpha_cells.iter().zip(&star2).map(|(a, s)| a * s).collect();
-                sys_u = GramSystem::new(n2, &[delta2.matrix()])?;
-                sys_v = GramSystem::new(n0, &[m.matrix(), d0.matrix()])?;
-                grad_u = Rows::new(delta2.matrix());
+                alpha_star = alpha_cells
+                    .iter()
+                    .zip(&ops.stars[n])
+                    .map(|(a, s)| a * s)
+                    .collect();
+                sys_u = GramSystem::new(ntop, &[&ops.delta_top])?;
+                sys_v = GramSystem::new(n0, &[&ops.mean_facet, &ops.d0])?;
+                grad_u = Rows::new(&ops.delta_top);
                 cross_w = w;
-                m01 = Some(Rows::new(m.matrix()));
-                v_grad = vec![(Rows::new(d0.matrix()), star1.clone())];
-                star_v = star0;
+                m01 = Some(Rows::new(&ops.mean_facet));
+                v_grad = vec![(Rows::new(&ops.d0), star1.clone())];
+                star_v = star0.clone();
             }
             Variant::U0V1 => {
-                let d1 = calc.d::<D1>()?;
-                let delta1 = calc.codifferential::<D1>()?;
-                // v is a function on edges stored as a 1-form: its constant must be closed
-                // and co-closed inside, which needs coherently oriented edges (grids).
-                let ones = vec![1.0; n1];
-                let curl = d1.matrix().apply(&ones);
-                if let Some(f) = curl.iter().position(|x| x.abs() > 1e-9) {
-                    return Err(PhaseFieldError::Unsupported {
-                        variant: "u0v1",
-                        reason: format!(
-                            "the constant 1-form is not closed (d1 of it is {} on 2-cell {f}): \
-                             v on edges needs coherently oriented edges, as on a cubical grid",
-                            curl[f]
-                        ),
-                    });
-                }
-                let mut interior = vec![1.0; n0];
-                for p in calc.boundary_vertices() {
-                    interior[p] = 0.0;
-                }
-                let div = delta1.matrix().apply(&ones);
-                if let Some(p) = (0..n0).find(|&p| interior[p] > 0.0 && div[p].abs() > 1e-9) {
-                    return Err(PhaseFieldError::Unsupported {
-                        variant: "u0v1",
-                        reason: format!(
-                            "the constant 1-form is not co-closed (δ1 of it is {} at vertex {p}): \
-                             v on edges needs coherently oriented edges, as on a cubical grid",
-                            div[p]
-                        ),
-                    });
-                }
-                // δ₁ at a boundary vertex misses the edges outside: those vertices carry no
-                // δ₁ term (natural boundary), as boundary edges carry no cross term in u2v0.
-                let w_div: Vec<f64> = star0.iter().zip(&interior).map(|(s, c)| s * c).collect();
-                alpha_star = alpha_cells.iter().zip(&star0).map(|(a, s)| a * s).collect();
-                sys_u = GramSystem::new(n0, &[d0.matrix()])?;
-                sys_v = GramSystem::new(n1, &[d1.matrix(), delta1.matrix()])?;
-                grad_u = Rows::new(d0.matrix());
+                alpha_star = alpha_cells.iter().zip(star0).map(|(a, s)| a * s).collect();
+                sys_u = GramSystem::new(n0, &[&ops.d0])?;
+                grad_u = Rows::new(&ops.d0);
                 cross_w = star1.clone();
                 m01 = None;
-                v_grad = vec![
-                    (Rows::new(d1.matrix()), star2.clone()),
-                    (Rows::new(delta1.matrix()), w_div),
-                ];
-                star_v = star1;
+                star_v = star1.clone();
+                match hodge_regularity(calc, &ops)? {
+                    Some(terms) => {
+                        let mats: Vec<&Matrix> = terms.iter().map(|(m, _)| m).collect();
+                        sys_v = GramSystem::new(n1, &mats)?;
+                        v_grad = terms
+                            .iter()
+                            .map(|(m, w)| (Rows::new(m), w.clone()))
+                            .collect();
+                    }
+                    None => {
+                        let rtol = if solver == SolverStrategy::Direct {
+                            1e-10
+                        } else {
+                            solver.rtol()
+                        };
+                        star_variance =
+                            Some(StarVariance::new(&ops.d0, star0, star1, rtol, 20_000));
+                        sys_v = GramSystem::new(n1, &[])?;
+                        v_grad = Vec::new();
+                    }
+                }
             }
         }
         let nv = star_v.len();
@@ -599,6 +589,7 @@ impl<'c, G: Geometry> AtModel<'c, G> {
             star_v,
             sys_u,
             sys_v,
+            star_variance,
             solver_u: LinearSolver::new("u", solver),
             solver_v: LinearSolver::new("v", solver),
             last_params: None,
@@ -622,7 +613,7 @@ impl<'c, G: Geometry> AtModel<'c, G> {
     }
 
     /// The calculus.
-    pub fn calculus(&self) -> &'c Calculus<G, Dim2> {
+    pub fn calculus(&self) -> &'c Calculus<G, N> {
         self.calc
     }
 
@@ -673,7 +664,10 @@ impl<'c, G: Geometry> AtModel<'c, G> {
 
     /// The counters of the u- and v-system solves so far.
     pub fn stats(&self) -> (SystemStats, SystemStats) {
-        (self.solver_u.stats, self.solver_v.stats)
+        match &self.star_variance {
+            Some(sv) => (self.solver_u.stats, sv.stats),
+            None => (self.solver_u.stats, self.solver_v.stats),
+        }
     }
 
     /// Recomputes the v-values on the edges that weight the cross term: M01 v (u2v0) or
@@ -740,7 +734,11 @@ impl<'c, G: Geometry> AtModel<'c, G> {
             .v_grad
             .iter()
             .map(|(b, wt)| b.weighted_square(&self.v, wt))
-            .sum();
+            .sum::<f64>()
+            + self
+                .star_variance
+                .as_ref()
+                .map_or(0.0, |sv| sv.energy(&self.v));
         let p: f64 = self
             .star_v
             .iter()
@@ -806,6 +804,11 @@ impl<'c, G: Geometry> AtModel<'c, G> {
             Variant::U0V1 => {
                 for ((d, x), c) in diag.iter_mut().zip(&self.w_edge).zip(&self.cross_w) {
                     *d += c * x;
+                }
+                if let Some(sv) = &mut self.star_variance {
+                    let r = sv.solve(&diag, &rhs[0], le, &mut self.v);
+                    self.update_m();
+                    return r;
                 }
             }
         }
@@ -910,6 +913,43 @@ impl<'c, G: Geometry> AtModel<'c, G> {
             seconds: t.elapsed().as_secs_f64(),
         })
     }
+}
+
+/// The Hodge regularity of v in AT^{0,1}, |d₁v|²⋆₂ + |δ₁v|²⋆₀ (δ₁ only at interior
+/// vertices; no d₁ on a graph), as (operator, weights) terms, where it applies: where the
+/// constant 1-form is closed and co-closed inside, as on the coherently oriented edges of a
+/// cubical grid (or a path oriented along itself with unit lengths). `None` elsewhere: the
+/// model then uses the orientation-free star variance ([`crate::star_variance`]).
+fn hodge_regularity<G: Geometry, N: AtDimension>(
+    calc: &Calculus<G, N>,
+    ops: &crate::operators::AtOperators,
+) -> Result<Option<Vec<(Matrix, Vec<f64>)>>, PhaseFieldError> {
+    let n0 = calc.num_cells(0);
+    let ones = vec![1.0; calc.num_cells(1)];
+    let mut terms = Vec::new();
+    if let Some(d1) = &ops.d1 {
+        if d1.apply(&ones).iter().any(|x| x.abs() > 1e-9) {
+            return Ok(None);
+        }
+        terms.push((d1.clone(), ops.stars[2].clone()));
+    }
+    let mut interior = vec![1.0; n0];
+    for p in calc.boundary_vertices() {
+        interior[p] = 0.0;
+    }
+    let div = ops.delta1.apply(&ones);
+    if (0..n0).any(|p| interior[p] > 0.0 && div[p].abs() > 1e-9) {
+        return Ok(None);
+    }
+    // δ₁ at a boundary vertex misses the edges outside: those vertices carry no δ₁ term
+    // (natural boundary), as boundary facets carry no cross term in AT^{n,0}.
+    let w_div: Vec<f64> = ops.stars[0]
+        .iter()
+        .zip(&interior)
+        .map(|(s, c)| s * c)
+        .collect();
+    terms.push((ops.delta1.clone(), w_div));
+    Ok(Some(terms))
 }
 
 fn diff(a: SystemStats, b: SystemStats) -> SystemStats {

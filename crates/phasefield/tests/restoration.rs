@@ -379,15 +379,9 @@ fn the_same_model_runs_on_a_triangle_mesh() {
         mean(&near),
         mean(&far)
     );
-    // v on edges needs coherently oriented edges: refused on the mesh
+    // v on the arbitrarily oriented edges of a mesh: the star-variance regularity (issue 17)
     let face_data = vec![vec![0.0; sphere.num_cells(0)]];
-    assert!(matches!(
-        AtModel::new(&calc, Variant::U0V1, &face_data, Alpha::Uniform(1.0)),
-        Err(PhaseFieldError::Unsupported {
-            variant: "u0v1",
-            ..
-        })
-    ));
+    assert!(AtModel::new(&calc, Variant::U0V1, &face_data, Alpha::Uniform(1.0)).is_ok());
 }
 
 /// The README's example: the 96² grey scene, σ = 0.1, seed 7, restored with the defaults
