@@ -452,6 +452,32 @@ pub fn circumcentric_reference(g: &dyn Geometry) -> Result<Volumes, DecError> {
     simplicial_volumes(g, Center::Circum)
 }
 
+/// The volumes of a 1-complex (a graph), where the circumcentre and the barycentre of an
+/// edge are both its midpoint: |e| = ℓₑ, the dual of a vertex is half of every incident
+/// edge (|⋆v| = ½ Σ_{e∋v} ℓₑ, 0 for an isolated vertex), the dual of an edge a point
+/// (|⋆e| = 1); so ⋆₀(v) = ½ Σ ℓₑ and ⋆₁(e) = 1/ℓₑ. One pass over ∂₁: the fast path of
+/// [`simplicial_volumes`] for n = 1 (tested against it).
+fn segment_volumes(g: &dyn Geometry) -> Result<Volumes, DecError> {
+    let (nv, ne) = (g.num_cells(0), g.num_cells(1));
+    let b = g.boundary(1)?;
+    let mut primal = vec![vec![1.0; nv], vec![0.0; ne]];
+    let mut dual0 = vec![0.0; nv];
+    for e in 0..ne {
+        let l = g.edge_length(e);
+        if !(l.is_finite() && l > 0.0) {
+            return Err(DecError::InvalidMetric { simplex: e, dim: 1 });
+        }
+        primal[1][e] = l;
+        for (v, _) in b.column(e) {
+            dual0[v] += 0.5 * l;
+        }
+    }
+    Ok(Volumes {
+        primal,
+        dual: vec![Some(dual0), Some(vec![1.0; ne])],
+    })
+}
+
 impl DualStructure for Circumcentric {
     fn name(&self) -> &str {
         "circumcentric"
@@ -459,6 +485,7 @@ impl DualStructure for Circumcentric {
     fn volumes(&self, g: &dyn Geometry) -> Result<Volumes, DecError> {
         match g.cell_shape() {
             CellShape::Simplex if g.dim() == 2 => triangle_circumcentric(g),
+            CellShape::Simplex if g.dim() == 1 => segment_volumes(g),
             CellShape::Simplex => simplicial_volumes(g, Center::Circum),
             CellShape::Cube => cubical_volumes(g),
             CellShape::Polygon => Err(polygon_error(self.name())),
@@ -472,6 +499,7 @@ impl DualStructure for Barycentric {
     }
     fn volumes(&self, g: &dyn Geometry) -> Result<Volumes, DecError> {
         match g.cell_shape() {
+            CellShape::Simplex if g.dim() == 1 => segment_volumes(g),
             CellShape::Simplex => simplicial_volumes(g, Center::Bary),
             CellShape::Cube => cubical_volumes(g),
             CellShape::Polygon => Err(polygon_error(self.name())),

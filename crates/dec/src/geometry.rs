@@ -3,7 +3,7 @@
 use crate::DecError;
 use stokes_complex::{
     CellComplex, CellShape, ComplexError, CubicalComplex, DigitalSurface, EdgeLengths, Embedded,
-    Embedding, Incidence,
+    Embedding, Graph, Incidence,
 };
 
 /// A complex with a metric: every edge has a length. Hodge stars and every metric operator
@@ -11,7 +11,8 @@ use stokes_complex::{
 /// metric (from Ricci flow, say) are treated alike.
 ///
 /// Implemented for [`Embedded`] complexes (lengths from positions), [`CubicalComplex`] and
-/// [`DigitalSurface`] (uniform spacing), and [`Intrinsic`] (given lengths).
+/// [`DigitalSurface`] (uniform spacing), [`Graph`] (unit lengths), and [`Intrinsic`] (given
+/// lengths).
 pub trait Geometry: CellComplex {
     /// The length of edge `e`.
     fn edge_length(&self, e: usize) -> f64;
@@ -46,6 +47,14 @@ impl Geometry for CubicalComplex {
 impl Geometry for DigitalSurface {
     fn edge_length(&self, _e: usize) -> f64 {
         self.spacing()
+    }
+}
+
+/// The unit metric of a graph: every edge has length 1 (use [`Intrinsic`] for given
+/// lengths). With it ⋆₀(v) = deg(v)/2 and ⋆₁ = 1.
+impl Geometry for Graph {
+    fn edge_length(&self, _e: usize) -> f64 {
+        1.0
     }
 }
 

@@ -23,6 +23,7 @@
 //! | [`ply`] | PLY ascii, binary little- and big-endian | vertex, face, any properties | ascii and binary little-endian, colours, attributes |
 //! | [`off`] | OFF, COFF, NOFF, … | vertices, faces, colours | positions, faces, colours |
 //! | [`medit`] | MEDIT `.mesh` ascii | vertices, triangles, quads, tetrahedra, refs | the same |
+//! | [`edge_list`] | graph edge lists | `i j [length]` per line | — |
 //! | [`mtx`] | Matrix Market coordinate | real, integer, pattern; general, symmetric, skew | real and integer |
 //! | [`petsc`] | PETSc binary (`MatView`/`MatLoad`) | real AIJ, 32-bit indices | the same |
 //! | [`vol`] | DGtal `.vol` | 8-bit volumes | 8-bit volumes |
@@ -48,6 +49,7 @@ use crate::{
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+pub mod edge_list;
 pub mod medit;
 pub mod mtx;
 pub mod numbers;
