@@ -102,6 +102,9 @@ pub struct AtArgs {
 pub struct DenoiseArgs {
     #[command(flatten)]
     pub at: AtArgs,
+    /// Volumes, tetrahedral meshes and graphs instead of an image.
+    #[command(flatten)]
+    pub complexes: crate::at_complexes::EveryComplexArgs,
     /// Where to write the restored image u (.png, .pgm, .ppm).
     #[arg(long, value_name = "FILE", default_value = "denoised.png")]
     pub out: PathBuf,
@@ -379,6 +382,9 @@ pub(crate) fn summary(problem: &Problem, options: &RestoreOptions, r: &Restorati
 
 /// Runs the command.
 pub fn run(a: &DenoiseArgs) -> crate::CliResult<()> {
+    if let Some(r) = crate::at_complexes::dispatch(a) {
+        return r;
+    }
     let options = a.at.options()?;
     if a.bits != 8 && a.bits != 16 {
         return Err(format!("--bits must be 8 or 16, got {}", a.bits).into());
@@ -515,6 +521,7 @@ pub fn run(a: &DenoiseArgs) -> crate::CliResult<()> {
         "alternations: {} in {:.2} s",
         r.report.iterations, r.report.seconds
     );
+    crate::at_complexes::print_stages(&r.report.stages, options.schedule.tol);
     if let (Some(pi), Some(po), Some(si), Some(so)) = (psnr_in, psnr_out, snr_in, snr_out) {
         println!("PSNR: input {pi:.2} dB, output {po:.2} dB");
         println!("SNR: input {si:.2} dB, output {so:.2} dB");

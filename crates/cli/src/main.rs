@@ -17,10 +17,14 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+mod at_complexes;
 mod builtin;
 mod convert;
 mod crossfield;
 mod denoise;
+mod denoise_graph;
+mod denoise_tets;
+mod denoise_volume;
 mod exit;
 mod features;
 mod gallery;

@@ -13,6 +13,12 @@ use stokes_phasefield::segment::{self, SegmentOptions};
 pub struct SegmentArgs {
     #[command(flatten)]
     pub at: AtArgs,
+    /// Segment a grey voxel volume (.vol or a directory of PNG/PGM slices) instead of an
+    /// image: AT^{3,0} (the image parameters, in voxels), then the voxels joined across
+    /// faces of high v; --out is then an 8-bit label volume (labels 1, 2, …; .vol or a slice
+    /// directory).
+    #[arg(long, value_name = "IN", conflicts_with_all = ["image", "builtin", "mesh", "mask"])]
+    pub volume: Option<PathBuf>,
     /// Segment a triangle mesh instead of an image (.obj, .ply, .off, .mesh): its faces,
     /// joined across edges of high v after AT denoising of the normals
     /// (`stokes mesh-denoise`'s loop and defaults; --alpha, --lambda, --eps are the
@@ -176,6 +182,9 @@ fn run_mesh(a: &SegmentArgs, path: &std::path::Path) -> crate::CliResult<()> {
 
 /// Runs the command.
 pub fn run(a: &SegmentArgs) -> crate::CliResult<()> {
+    if let Some(p) = &a.volume {
+        return crate::denoise_volume::run_segment(a, p);
+    }
     if let Some(p) = &a.mesh {
         return run_mesh(a, p);
     }

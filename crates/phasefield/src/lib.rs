@@ -108,6 +108,7 @@
 pub mod digital;
 mod error;
 mod gram;
+pub mod graph;
 pub mod images;
 mod linear;
 pub mod mesh;
@@ -117,6 +118,8 @@ pub mod segment;
 mod star_variance;
 pub mod surfaces;
 pub mod synthetic;
+pub mod tets;
+pub mod volumes;
 
 pub use error::PhaseFieldError;
 pub use linear::{Preconditioner, SolverStrategy, SystemStats};

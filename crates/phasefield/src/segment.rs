@@ -49,7 +49,9 @@ pub struct Segmentation {
     pub sizes: Vec<usize>,
 }
 
-/// The adjacent u-cell pairs, one per edge that has two of them.
+/// The adjacent u-cell pairs: for u2v0 on an n-complex the n-cells sharing an (n−1)-cell
+/// (edges when n = 2, faces when n = 3), for u0v1 the endpoints of each edge; with the cell
+/// between them.
 fn adjacency<C: CellComplex + ?Sized>(
     complex: &C,
     variant: Variant,
@@ -57,10 +59,11 @@ fn adjacency<C: CellComplex + ?Sized>(
     let mut out = Vec::new();
     match variant {
         Variant::U2V0 => {
-            // ∂₂: columns are 2-cells, rows edges; the cofaces of each edge
-            let b = complex.boundary(2)?;
-            let mut cof: Vec<Vec<usize>> = vec![Vec::new(); complex.num_cells(1)];
-            for f in 0..complex.num_cells(2) {
+            // ∂ₙ: columns are n-cells, rows (n−1)-cells; the cofaces of each (n−1)-cell
+            let n = complex.dim();
+            let b = complex.boundary(n)?;
+            let mut cof: Vec<Vec<usize>> = vec![Vec::new(); complex.num_cells(n - 1)];
+            for f in 0..complex.num_cells(n) {
                 for (e, _) in b.column(f) {
                     cof[e].push(f);
                 }
@@ -113,16 +116,22 @@ pub fn segment<C: CellComplex + ?Sized>(
             got: v.len(),
         });
     }
-    let n = complex.num_cells(variant.u_degree());
+    let dim = complex.dim();
+    if dim == 0 {
+        return Err(PhaseFieldError::InvalidParameter {
+            name: "complex",
+            value: "dimension 0".into(),
+            reason: "has no cells to separate",
+        });
+    }
+    let n = complex.num_cells(variant.u_degree_in(dim));
     let pairs = adjacency(complex, variant)?;
+    // u2v0: v on the shared (n−1)-cell is the mean over its vertices (M₀,ₙ₋₁ v)
     let edge_v = |e: usize| -> Result<f64, PhaseFieldError> {
         Ok(match variant {
             Variant::U2V0 => {
-                let b = complex.boundary(1)?;
-                let (s, c) = b
-                    .column(e)
-                    .fold((0.0, 0usize), |(s, c), (p, _)| (s + v[p], c + 1));
-                s / c.max(1) as f64
+                let vs = complex.cell_vertices(dim - 1, e);
+                vs.iter().map(|&p| v[p as usize]).sum::<f64>() / vs.len().max(1) as f64
             }
             Variant::U0V1 => v[e],
         })
