@@ -6,7 +6,9 @@
 //! three corners; boundary triangles carry no cross term. The Hodge stars are those of the
 //! **barycentric** dual, positive on every mesh (the circumcentric ⋆₂ turns negative on
 //! obtuse tetrahedra, which would make the cross term non-convex, as on triangle meshes,
-//! see [`crate::mesh`]). As for meshes, the AT steps run on the mesh scaled by 1/h, h the
+//! see [`crate::mesh`]). A value per tetrahedron is read as a density ρ: the 3-form u is
+//! its integral ρ|t| (so ⟨u − g, u − g⟩₃ = Σ (ρ − ρ_g)²|t| and ⟨δ₃u, δ₃u⟩₂ the Dirichlet
+//! energy of ρ, as for unit pixels, where the two coincide). As for meshes, the AT steps run on the mesh scaled by 1/h, h the
 //! mean edge length, so ε and the parameters are in units of h.
 
 use crate::model::{Alpha, AtModel, DEFAULT_ALPHA, Event, Report, Schedule, Variant};
@@ -84,16 +86,27 @@ pub fn restore_tets(
             .collect(),
     )?;
     let calc = Calculus::<_, Dim3>::with_dual(&scaled, Barycentric)?;
+    // a value per tetrahedron is a density; the 3-form is its integral over the cell
+    let vol = calc.volumes()?.primal[3].clone();
+    let data: Vec<Vec<f64>> = signal
+        .iter()
+        .map(|c| c.iter().zip(&vol).map(|(x, t)| x * t).collect())
+        .collect();
     let mut model = AtModel::with_solver(
         &calc,
         Variant::U2V0,
-        signal,
+        &data,
         Alpha::Uniform(options.alpha),
         options.solver,
     )?;
     let report = model.solve(&options.schedule, observer)?;
+    let u = model
+        .u()
+        .iter()
+        .map(|c| c.iter().zip(&vol).map(|(x, t)| x / t).collect())
+        .collect();
     Ok(TetRestoration {
-        u: model.u().to_vec(),
+        u,
         v: model.v().to_vec(),
         report,
         mean_edge_length: h,

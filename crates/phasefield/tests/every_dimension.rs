@@ -227,8 +227,13 @@ fn two_boxes_in_a_volume() {
     let mut rng = Rng::new(48);
     let q = |x: f64| (x.clamp(0.0, 1.0) * 255.0).round() / 255.0;
     let noisy: Vec<f64> = clean.iter().map(|c| q(c + 0.1 * rng.normal())).collect();
-    let r = volumes::restore_volume([n, n, n], &noisy, None, &RestoreOptions::default(), |_| {})
-        .unwrap();
+    let lam: f64 = std::env::var("LAM")
+        .ok()
+        .and_then(|x| x.parse().ok())
+        .unwrap_or(0.01);
+    let mut o = RestoreOptions::default();
+    o.schedule.lambdas = vec![lam];
+    let r = volumes::restore_volume([n, n, n], &noisy, None, &o, |_| {}).unwrap();
     let u8: Vec<f64> = r.u.iter().map(|&x| q(x)).collect();
     let (before, after) = (
         volumes::psnr(&noisy, &clean).unwrap(),
