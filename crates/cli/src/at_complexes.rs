@@ -13,7 +13,7 @@ use stokes_phasefield::StageRecord;
 pub struct EveryComplexArgs {
     /// A grey voxel volume to restore (AT^{3,0}: u per voxel, v per voxel corner): a DGtal
     /// .vol file (8-bit) or a directory of PNG/PGM slices (lexicographic file-name order).
-    /// --out, --reference and --mask are then volumes too: an --out that does not end in
+    /// Volume default: --lambda 0.005. --out, --reference and --mask are then volumes too: an --out that does not end in
     /// .vol is a directory of 8-bit grey slices slice_000.png, slice_001.png, …; --edges
     /// receives v per voxel (the mean over its corners).
     #[arg(long, value_name = "IN", conflicts_with_all = ["image", "builtin", "tet_mesh", "graph"])]

@@ -25,6 +25,17 @@ pub(crate) fn read_volume(path: &Path) -> crate::CliResult<GrayVolume> {
     })
 }
 
+/// The image options with the volume default λ where `--lambda` is not given.
+fn volume_options(
+    at: &crate::denoise::AtArgs,
+) -> crate::CliResult<stokes_phasefield::images::RestoreOptions> {
+    let mut options = at.options()?;
+    if !crate::at_complexes::given("lambda") {
+        options.schedule.lambdas = vec![volumes::VOLUME_LAMBDA];
+    }
+    Ok(options)
+}
+
 fn is_vol(path: &Path) -> bool {
     path.extension()
         .and_then(|e| e.to_str())
@@ -95,7 +106,7 @@ fn same_size(what: &str, path: &Path, v: &GrayVolume, input: &GrayVolume) -> cra
 /// Runs `stokes denoise --volume`.
 pub(crate) fn run(a: &crate::denoise::DenoiseArgs, input: &Path) -> crate::CliResult<()> {
     require_out()?;
-    let options = a.at.options()?;
+    let options = volume_options(&a.at)?;
     let vol_in = read_volume(input)?;
     let reference = match &a.reference {
         Some(p) => {
@@ -181,7 +192,7 @@ pub(crate) fn run_segment(a: &crate::segment::SegmentArgs, input: &Path) -> crat
         .out
         .clone()
         .ok_or_else(|| crate::exit::Usage("--out is required with --volume".into()))?;
-    let options = a.at.options()?;
+    let options = volume_options(&a.at)?;
     if !a.threshold.is_finite() {
         return Err(format!("--threshold must be a number, got {}", a.threshold).into());
     }

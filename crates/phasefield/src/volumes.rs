@@ -10,7 +10,12 @@
 //! 1 inside and ½, ¼, ⅛ on the border (dual cells clipped to the volume).
 //!
 //! Parameters are those of images ([`RestoreOptions`](crate::images::RestoreOptions)), in
-//! voxel units; a mask makes α = 0 on the unknown voxels, where u starts from uniform
+//! voxel units, except λ: [`VOLUME_LAMBDA`] = 0.005 is the volume default of the CLI. On two
+//! boxes (intensities 0.4, 0.8 on 0.1) in a 48³ volume with σ = 0.1 (tests/every_dimension.rs)
+//! the image default λ = 0.01 gains 9 dB (20.7 → 29.8) but leaves v ≥ 0.5 on 14 % of the
+//! interface corners (the rims of the boxes, where a corner sees fewer cut faces); λ = 0.005
+//! gains 18.5 dB (→ 39.3) with v < 0.5 on 99.9 % of them and > 0.5 on every corner more
+//! than 3 voxels away. A mask makes α = 0 on the unknown voxels, where u starts from uniform
 //! random values (inpainting, as for images).
 
 use crate::PhaseFieldError;
@@ -20,6 +25,9 @@ use crate::segment::{SegmentOptions, Segmentation, segment};
 use crate::synthetic::Rng;
 use stokes_complex::{CellComplex, CubicalComplex};
 use stokes_dec::{Calculus, Dim3};
+
+/// The default λ on volumes (module documentation).
+pub const VOLUME_LAMBDA: f64 = 0.005;
 
 /// The result of [`restore_volume`].
 #[derive(Clone, Debug, PartialEq)]

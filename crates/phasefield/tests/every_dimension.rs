@@ -200,7 +200,8 @@ fn star_variance_is_the_hodge_term_on_an_oriented_path() {
     assert!((ea - eb).abs() < 1e-6 * ea, "{ea} {eb}");
 }
 
-/// Two boxes of different intensity in a 48³ volume, σ = 0.1: the test.
+/// Two boxes of different intensity in a 48³ volume, σ = 0.1: the test (measured:
+/// PSNR 20.74 → 39.29 dB; v < 0.5 on 99.9 % of the interface corners, > 0.5 on all far ones).
 #[test]
 fn two_boxes_in_a_volume() {
     let n = 48;
