@@ -66,7 +66,14 @@ use stokes_phasefield::graph::{self, GraphOptions, GraphProblem};
 /// RMS error before and after, the fraction of jump edges with v < 0.5 and of the others
 /// with v > 0.5.
 fn graph_scores(p: &GraphProblem, options: &GraphOptions) -> (f64, f64, f64, f64) {
-    let r = graph::restore_graph(&p.graph, None, &[p.noisy.clone()], options, |_| {}).unwrap();
+    let r = graph::restore_graph(
+        &p.graph,
+        None,
+        std::slice::from_ref(&p.noisy),
+        options,
+        |_| {},
+    )
+    .unwrap();
     let (before, after) = (
         graph::rms(&p.noisy, &p.clean),
         graph::rms(&r.u[0], &p.clean),
@@ -184,8 +191,10 @@ fn star_variance_is_the_hodge_term_on_an_oriented_path() {
     )
     .unwrap();
     let o = GraphOptions::default();
-    let a = graph::restore_graph(&p.graph, None, &[p.noisy.clone()], &o, |_| {}).unwrap();
-    let b = graph::restore_graph(&flipped, None, &[p.noisy.clone()], &o, |_| {}).unwrap();
+    let a =
+        graph::restore_graph(&p.graph, None, std::slice::from_ref(&p.noisy), &o, |_| {}).unwrap();
+    let b =
+        graph::restore_graph(&flipped, None, std::slice::from_ref(&p.noisy), &o, |_| {}).unwrap();
     let du = a.u[0]
         .iter()
         .zip(&b.u[0])
@@ -304,7 +313,7 @@ fn two_halves_of_a_tetrahedral_cube() {
     let noisy: Vec<f64> = clean.iter().map(|c| c + 0.1 * rng.normal()).collect();
     let r = tets::restore_tets(
         &cube,
-        &[noisy.clone()],
+        std::slice::from_ref(&noisy),
         &tets::TetOptions::default(),
         |_| {},
     )
