@@ -2,9 +2,12 @@
 //!
 //! The Ambrosio–Tortorelli functional in discrete exterior calculus (Foare, Lachaud, Talbot 2016;
 //! Coeurjolly, Foare, Gueth, Lachaud 2016; Bonneel, Coeurjolly, Gueth, Lachaud 2018): piecewise
-//! smooth restoration with a discontinuity field v, on any 2-complex of
-//! [`stokes_dec::Calculus`] — images now ([`images`]), digital surfaces and triangle meshes
-//! with the same [`AtModel`].
+//! smooth restoration with a discontinuity field v, on any complex of
+//! [`stokes_dec::Calculus`] in dimension 1, 2 or 3 ([`AtDimension`]) — images ([`images`]),
+//! digital surfaces and triangle meshes, graphs ([`graph`]), voxel volumes ([`volumes`]) and
+//! tetrahedral meshes ([`tets`]) with the same [`AtModel`]. The formulas below are written for
+//! n = 2; on an n-complex AT^{n,0} puts u on the n-cells and the cross term on the
+//! (n−1)-cells through M₀,ₙ₋₁, the mean of v over their vertices ([`operators`]).
 //!
 //! ```
 //! use stokes_phasefield::{images, synthetic};
@@ -64,8 +67,9 @@
 //! Laplacian); c is 1 at interior vertices and 0 on the boundary, where δ₁ misses the edges
 //! outside and the constant v = 1 would otherwise cost energy. Reading v as a function needs
 //! the constant 1-form to be closed and co-closed, true for the coherently oriented edges of
-//! a cubical grid; the model checks it and refuses other complexes
-//! ([`PhaseFieldError::Unsupported`]).
+//! a cubical grid; on other complexes (graphs, meshes) the model uses instead the
+//! orientation-free star variance of v, Σₚ cₚ Σ_{e∋p} ⋆₁(e)(vₑ − v̄ₚ)², which vanishes on
+//! constants whatever the orientations (docs/phasefield.md, "Every dimension").
 //!
 //! **The alternation.** From u = g (random values where α = 0, as the seed does for
 //! inpainting) and v = 1: for each λ of the schedule (one, or a decreasing sequence: a

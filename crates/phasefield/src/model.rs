@@ -351,11 +351,13 @@ impl Rows {
     }
 }
 
-/// The Ambrosio–Tortorelli functional AT_ε on a 2-complex, and its minimisation by
-/// alternating linear solves (see the crate documentation for the exact equations).
+/// The Ambrosio–Tortorelli functional AT_ε on an n-complex (n = 1, 2, 3: the dimension `N`,
+/// 2 by default), and its minimisation by alternating linear solves (see the crate
+/// documentation for the exact equations).
 ///
-/// The model is written against [`Calculus`] only — its Hodge stars, d₀, d₁, δ₁, δ₂ and
-/// M01 — so the same code runs on a pixel grid, a digital surface or a triangle mesh. Data
+/// The model is written against [`Calculus`] only — its Hodge stars, d₀, d₁, δ₁, δₙ and
+/// M₀,ₙ₋₁ ([`AtDimension`]) — so the same code runs on a pixel grid, a digital surface, a
+/// triangle mesh, a graph, a voxel grid or a tetrahedral mesh. Data
 /// come as one vector per channel on the u-cells ([`Variant::u_degree`]); the state (u, v)
 /// starts at (g, 1) and is kept between calls, so stages and λ values chain.
 ///
@@ -432,8 +434,7 @@ impl<'c, G: Geometry, N: AtDimension> AtModel<'c, G, N> {
     /// [`PhaseFieldError::LengthMismatch`] for data or α of the wrong length,
     /// [`PhaseFieldError::InvalidParameter`] for no channel, a non-finite datum, a negative or
     /// non-finite α, α zero everywhere; [`PhaseFieldError::NonPositive`] for a uniform α ≤ 0;
-    /// [`PhaseFieldError::Unsupported`] for u0v1 on a complex where the constant 1-form is not
-    /// closed (see [`Variant::U0V1`]); whatever the calculus reports building its operators
+    /// whatever the calculus reports building its operators
     /// ([`PhaseFieldError::Dec`]: a degenerate cell or dual cell, say).
     pub fn new(
         calc: &'c Calculus<G, N>,
