@@ -65,12 +65,13 @@ pub struct AtArgs {
     /// A built-in input instead of --image.
     #[arg(long, value_enum, value_name = "NAME")]
     pub builtin: Option<BuiltinArg>,
-    /// Fidelity weight α (larger: closer to the input).
-    #[arg(long, default_value_t = DEFAULT_ALPHA, value_name = "A", allow_negative_numbers = true)]
-    pub alpha: f64,
+    /// Fidelity weight α (larger: closer to the input). Default 0.1; `stokes denoise
+    /// --image` without --alpha and --lambda chooses α and λ from the image (--params).
+    #[arg(long, value_name = "A", allow_negative_numbers = true)]
+    pub alpha: Option<f64>,
     /// Discontinuity cost λ (larger: fewer, longer edges), or a decreasing list for a scale
-    /// space (each λ runs the whole ε schedule from the previous result).
-    #[arg(long, value_delimiter = ',', value_parser = number, default_values_t = [DEFAULT_LAMBDA], value_name = "L[,L...]", allow_negative_numbers = true)]
+    /// space (each λ runs the whole ε schedule from the previous result). Default 0.01.
+    #[arg(long, value_delimiter = ',', value_parser = number, value_name = "L[,L...]", allow_negative_numbers = true)]
     pub lambda: Vec<f64>,
     /// The ε schedule, in pixels.
     #[arg(long, value_delimiter = ',', value_parser = number, default_values_t = [2.0, 1.0, 0.5, 0.25], value_name = "E,E,...", allow_negative_numbers = true)]
@@ -123,9 +124,24 @@ pub struct DenoiseArgs {
     /// For --segments: regions with fewer pixels are merged into a neighbour.
     #[arg(long, default_value_t = segment::DEFAULT_MIN_SIZE)]
     pub min_size: usize,
+    /// How α and λ are chosen: `auto` estimates the noise level σ̂ from the image and picks
+    /// λ ∝ σ̂² and α by the discrepancy principle (docs/phasefield.md, "Photographs");
+    /// `classic` is α = 0.1, λ = 0.01. Default: auto for --image without --alpha and
+    /// --lambda, classic otherwise (and for the built-in inputs).
+    #[arg(long, value_enum, value_name = "RULE", conflicts_with_all = ["alpha", "lambda"])]
+    pub params: Option<ParamsArg>,
     /// Print one JSON object on stdout (no progress bar).
     #[arg(long)]
     pub json: bool,
+}
+
+/// How `stokes denoise` chooses α and λ.
+#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
+pub enum ParamsArg {
+    /// σ̂ from the finest Haar wavelet coefficients, λ ∝ σ̂², α by the discrepancy principle.
+    Auto,
+    /// The fixed defaults α = 0.1, λ = 0.01.
+    Classic,
 }
 
 /// A loaded problem: the image, its name, the built-in reference if any, the mask.
@@ -147,8 +163,14 @@ impl AtArgs {
                 Err(format!("--{name} must be positive, got {v}").into())
             }
         };
-        positive("alpha", self.alpha)?;
-        check_positive("lambda", &self.lambda, true).map_err(|e| match e {
+        let alpha = self.alpha.unwrap_or(DEFAULT_ALPHA);
+        let lambdas = if self.lambda.is_empty() {
+            vec![DEFAULT_LAMBDA]
+        } else {
+            self.lambda.clone()
+        };
+        positive("alpha", alpha)?;
+        check_positive("lambda", &lambdas, true).map_err(|e| match e {
             ListError::NotDecreasing { values, .. } => {
                 format!("--lambda {values:?}: a list of λ values must decrease (a scale space)")
             }
@@ -178,10 +200,10 @@ impl AtArgs {
                 VariantArg::U2v0 => Variant::U2V0,
                 VariantArg::U0v1 => Variant::U0V1,
             },
-            alpha: self.alpha,
+            alpha,
             schedule: Schedule {
                 epsilons: self.eps.clone(),
-                lambdas: self.lambda.clone(),
+                lambdas,
                 tol: self.tol,
                 max_iter: self.max_iter,
             },
@@ -436,7 +458,22 @@ pub fn run(a: &DenoiseArgs) -> crate::CliResult<()> {
         check_output(p, 3)?;
     }
 
-    let r = run_at(&problem, &options, a.json)?;
+    let explicit = a.at.alpha.is_some() || !a.at.lambda.is_empty();
+    let params = a.params.unwrap_or(if problem.builtin || explicit {
+        ParamsArg::Classic
+    } else {
+        ParamsArg::Auto
+    });
+    let (r, options, auto) = match params {
+        ParamsArg::Classic => (run_at(&problem, &options, a.json)?, options, None),
+        ParamsArg::Auto => {
+            let (r, p) = crate::denoise_auto::run_auto(&problem, &options, a.json)?;
+            let mut used = options;
+            used.alpha = p.alpha;
+            used.schedule.lambdas = vec![p.lambda];
+            (r, used, Some(p))
+        }
+    };
     let written = images::quantize(&r.u, a.bits)?;
     let (w, h) = (problem.image.width(), problem.image.height());
     let seg = match &a.segments {
@@ -495,6 +532,10 @@ pub fn run(a: &DenoiseArgs) -> crate::CliResult<()> {
     );
     o.insert("regions".into(), json!(seg.as_ref().map(|s| s.regions)));
     o.insert("written".into(), json!(outputs));
+    o.insert(
+        "params".into(),
+        crate::denoise_auto::params_json(params == ParamsArg::Auto, explicit, auto.as_ref()),
+    );
     if a.json {
         println!("{out}");
         return Ok(());
@@ -511,6 +552,9 @@ pub fn run(a: &DenoiseArgs) -> crate::CliResult<()> {
         "AT {}: alpha {}, lambda {:?}, eps {:?}",
         options.variant, options.alpha, options.schedule.lambdas, options.schedule.epsilons
     );
+    if let Some(p) = &auto {
+        println!("{}", crate::denoise_auto::params_line(p));
+    }
     println!(
         "alternations: {} in {:.2} s",
         r.report.iterations, r.report.seconds

@@ -21,6 +21,7 @@ mod builtin;
 mod convert;
 mod crossfield;
 mod denoise;
+mod denoise_auto;
 mod exit;
 mod features;
 mod gallery;

@@ -49,8 +49,8 @@ pub struct Segmentation {
     pub sizes: Vec<usize>,
 }
 
-/// The adjacent u-cell pairs, one per edge that has two of them.
-fn adjacency<C: CellComplex + ?Sized>(
+/// The adjacent u-cell pairs `(edge, a, b)`, one per edge that has two of them.
+pub(crate) fn adjacency<C: CellComplex + ?Sized>(
     complex: &C,
     variant: Variant,
 ) -> Result<Vec<(usize, usize, usize)>, PhaseFieldError> {
@@ -115,24 +115,48 @@ pub fn segment<C: CellComplex + ?Sized>(
     }
     let n = complex.num_cells(variant.u_degree());
     let pairs = adjacency(complex, variant)?;
-    let edge_v = |e: usize| -> Result<f64, PhaseFieldError> {
-        Ok(match variant {
-            Variant::U2V0 => {
-                let b = complex.boundary(1)?;
-                let (s, c) = b
-                    .column(e)
-                    .fold((0.0, 0usize), |(s, c), (p, _)| (s + v[p], c + 1));
-                s / c.max(1) as f64
-            }
-            Variant::U0V1 => v[e],
-        })
-    };
+    let ev = edge_values(complex, variant, v)?;
     let mut uf = UnionFind::<usize>::new(n);
     for &(e, a, b) in &pairs {
-        if edge_v(e)? >= options.threshold {
+        if ev[e] >= options.threshold {
             uf.union(a, b);
         }
     }
+    Ok(merge_small_and_label(n, &pairs, uf, options.min_size))
+}
+
+/// v on every edge: the mean of its endpoint values, (M01 v)ₑ (u2v0), or v itself (u0v1).
+pub(crate) fn edge_values<C: CellComplex + ?Sized>(
+    complex: &C,
+    variant: Variant,
+    v: &[f64],
+) -> Result<Vec<f64>, PhaseFieldError> {
+    Ok(match variant {
+        Variant::U2V0 => {
+            let b = complex.boundary(1)?;
+            (0..complex.num_cells(1))
+                .map(|e| {
+                    let (s, c) = b
+                        .column(e)
+                        .fold((0.0, 0usize), |(s, c), (p, _)| (s + v[p], c + 1));
+                    s / c.max(1) as f64
+                })
+                .collect()
+        }
+        Variant::U0V1 => v.to_vec(),
+    })
+}
+
+/// From the joined components in `uf`: merges every component of fewer than `min_size`
+/// cells into the adjacent one it shares the most `pairs` with (ties: the larger, then the
+/// lower-numbered), smallest first, until none is left, and numbers the regions by their
+/// first cell.
+pub(crate) fn merge_small_and_label(
+    n: usize,
+    pairs: &[(usize, usize, usize)],
+    mut uf: UnionFind<usize>,
+    min_size: usize,
+) -> Segmentation {
     // merge the small components, smallest first, pass after pass
     loop {
         let mut size = vec![0usize; n];
@@ -144,15 +168,15 @@ pub fn segment<C: CellComplex + ?Sized>(
             break;
         }
         let mut shared: HashMap<(usize, usize), usize> = HashMap::new();
-        for &(_, a, b) in &pairs {
+        for &(_, a, b) in pairs {
             let (ra, rb) = (uf.find_mut(a), uf.find_mut(b));
             if ra == rb {
                 continue;
             }
-            if size[ra] < options.min_size {
+            if size[ra] < min_size {
                 *shared.entry((ra, rb)).or_default() += 1;
             }
-            if size[rb] < options.min_size {
+            if size[rb] < min_size {
                 *shared.entry((rb, ra)).or_default() += 1;
             }
         }
@@ -179,7 +203,7 @@ pub fn segment<C: CellComplex + ?Sized>(
             let (other, _) = best[&small];
             // earlier merges of this pass may have grown `small` past the minimum
             let (rs, ro) = (uf.find_mut(small), uf.find_mut(other));
-            if rs == ro || size[rs] >= options.min_size {
+            if rs == ro || size[rs] >= min_size {
                 continue;
             }
             let total = size[rs] + size[ro];
@@ -206,11 +230,11 @@ pub fn segment<C: CellComplex + ?Sized>(
         sizes[l] += 1;
         labels.push(l);
     }
-    Ok(Segmentation {
+    Segmentation {
         regions: sizes.len(),
         labels,
         sizes,
-    })
+    }
 }
 
 /// A distinct colour per label (hues spaced by the golden angle), for label images.
