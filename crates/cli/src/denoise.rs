@@ -124,6 +124,12 @@ pub struct DenoiseArgs {
     /// For --segments: regions with fewer pixels are merged into a neighbour.
     #[arg(long, default_value_t = segment::DEFAULT_MIN_SIZE)]
     pub min_size: usize,
+    /// Inpainting (--mask): solve on a grid coarsened N times by 2×2 blocks first, then
+    /// prolong and refine level by level (for large holes; docs/phasefield.md). Without a
+    /// value, N is chosen from the hole: halve while its farthest pixel is > 4 pixels from
+    /// known data and the image stays ≥ 16 pixels.
+    #[arg(long, value_name = "N", num_args = 0..=1, default_missing_value = "auto")]
+    pub coarse_to_fine: Option<String>,
     /// How α and λ are chosen: `auto` estimates the noise level σ̂ from the image and picks
     /// λ ∝ σ̂² and α by the discrepancy principle (docs/phasefield.md, "Photographs");
     /// `classic` is α = 0.1, λ = 0.01. Default: auto for --image without --alpha and
@@ -464,9 +470,23 @@ pub fn run(a: &DenoiseArgs) -> crate::CliResult<()> {
     } else {
         ParamsArg::Auto
     });
-    let (r, options, auto) = match params {
-        ParamsArg::Classic => (run_at(&problem, &options, a.json)?, options, None),
-        ParamsArg::Auto => {
+    let levels = crate::denoise_auto::coarse_levels(a.coarse_to_fine.as_deref(), &problem)?;
+    let (r, options, auto) = match (params, levels) {
+        (_, Some(n)) => {
+            let c2f = stokes_phasefield::coarse_to_fine::inpaint_coarse_to_fine(
+                &problem.image,
+                problem
+                    .mask
+                    .as_ref()
+                    .ok_or("--coarse-to-fine needs --mask")?,
+                &options,
+                n,
+                |_| {},
+            )?;
+            (c2f.restoration, options, None)
+        }
+        (ParamsArg::Classic, None) => (run_at(&problem, &options, a.json)?, options, None),
+        (ParamsArg::Auto, None) => {
             let (r, p) = crate::denoise_auto::run_auto(&problem, &options, a.json)?;
             let mut used = options;
             used.alpha = p.alpha;
@@ -534,8 +554,13 @@ pub fn run(a: &DenoiseArgs) -> crate::CliResult<()> {
     o.insert("written".into(), json!(outputs));
     o.insert(
         "params".into(),
-        crate::denoise_auto::params_json(params == ParamsArg::Auto, explicit, auto.as_ref()),
+        crate::denoise_auto::params_json(
+            params == ParamsArg::Auto && levels.is_none(),
+            explicit,
+            auto.as_ref(),
+        ),
     );
+    o.insert("coarse_to_fine_levels".into(), json!(levels));
     if a.json {
         println!("{out}");
         return Ok(());

@@ -75,3 +75,24 @@ pub(crate) fn params_line(p: &AutoParams) -> String {
         }
     )
 }
+
+/// The number of coarsenings of `--coarse-to-fine [N]`: None without the flag, the hole's
+/// default ([`stokes_phasefield::coarse_to_fine::default_levels`]) for "auto".
+pub(crate) fn coarse_levels(
+    arg: Option<&str>,
+    problem: &Problem,
+) -> crate::CliResult<Option<usize>> {
+    let Some(arg) = arg else { return Ok(None) };
+    let Some(mask) = problem.mask.as_ref() else {
+        return Err("--coarse-to-fine needs --mask (it is an inpainting method)".into());
+    };
+    if arg == "auto" {
+        return Ok(Some(stokes_phasefield::coarse_to_fine::default_levels(
+            &problem.image,
+            mask,
+        )?));
+    }
+    arg.parse::<usize>().map(Some).map_err(|_| {
+        format!("--coarse-to-fine {arg}: expected a number of levels or nothing").into()
+    })
+}

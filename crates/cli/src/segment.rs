@@ -67,6 +67,11 @@ pub struct SegmentArgs {
     /// boundary with.
     #[arg(long, default_value_t = segment::DEFAULT_MIN_SIZE)]
     pub min_size: usize,
+    /// Images: join pixels by v as a merge probability (the co-association over N seeded
+    /// random samples that open each edge with probability v, joined at ≥ ½; docs/
+    /// phasefield.md) instead of the --threshold rule. N = 64 when given without a value.
+    #[arg(long, value_name = "N", num_args = 0..=1, default_missing_value = "64")]
+    pub merge: Option<usize>,
     /// With several --lambda values: write PREFIX-NN-u.png and PREFIX-NN-labels.png for the
     /// NN-th λ (a scale space).
     #[arg(long, value_name = "PREFIX")]
@@ -217,12 +222,29 @@ pub fn run(a: &SegmentArgs) -> crate::CliResult<()> {
         min_size: a.min_size,
     };
 
+    if a.merge == Some(0) {
+        return Err("--merge needs at least 1 sample".into());
+    }
+    let by_v = |v: &[f64]| match a.merge {
+        None => segment::segment_image(w, h, options.variant, v, &seg_options),
+        Some(samples) => stokes_phasefield::merge::segment_image_by_merge(
+            w,
+            h,
+            options.variant,
+            v,
+            &stokes_phasefield::merge::MergeOptions {
+                samples,
+                min_size: a.min_size,
+                ..Default::default()
+            },
+        ),
+    };
     let r = run_at(&problem, &options, a.json)?;
-    let seg = segment::segment_image(w, h, options.variant, &r.v, &seg_options)?;
+    let seg = by_v(&r.v)?;
     let mut scale = Vec::new();
     if a.scale_space.is_some() {
         for s in &r.snapshots {
-            let sg = segment::segment_image(w, h, options.variant, &s.v, &seg_options)?;
+            let sg = by_v(&s.v)?;
             scale.push((s, sg));
         }
     }
@@ -262,6 +284,15 @@ pub fn run(a: &SegmentArgs) -> crate::CliResult<()> {
     o.insert("regions".into(), json!(seg.regions));
     o.insert("sizes".into(), json!(seg.sizes));
     o.insert("threshold".into(), json!(a.threshold));
+    o.insert(
+        "rule".into(),
+        json!(if a.merge.is_some() {
+            "merge"
+        } else {
+            "threshold"
+        }),
+    );
+    o.insert("merge_samples".into(), json!(a.merge));
     o.insert("min_size".into(), json!(a.min_size));
     o.insert("scale_space".into(), json!(series));
     o.insert("out".into(), json!(out_path.display().to_string()));

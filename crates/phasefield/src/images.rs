@@ -195,6 +195,31 @@ pub fn restore(
     image: &Image,
     mask: Option<&Image>,
     options: &RestoreOptions,
+    observer: impl FnMut(Event<'_>),
+) -> Result<Restoration, PhaseFieldError> {
+    restore_from(image, mask, options, None, observer)
+}
+
+/// A starting state for [`restore_from`]: u per channel on the pixels (used on the unknown
+/// pixels only; the known ones start at g) and v on the v-cells.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Start {
+    /// u per channel, one value per pixel.
+    pub u: Vec<Vec<f64>>,
+    /// v, one value per v-cell of [`image_complex`].
+    pub v: Vec<f64>,
+}
+
+/// [`restore`] from a given start instead of (u = g with random values where unknown,
+/// v = 1), as the coarse-to-fine inpainting ([`crate::coarse_to_fine`]) needs.
+///
+/// # Errors
+/// As [`restore`], and [`PhaseFieldError::LengthMismatch`] for a start of the wrong size.
+pub fn restore_from(
+    image: &Image,
+    mask: Option<&Image>,
+    options: &RestoreOptions,
+    start: Option<&Start>,
     mut observer: impl FnMut(Event<'_>),
 ) -> Result<Restoration, PhaseFieldError> {
     options.schedule.validate()?;
@@ -216,7 +241,29 @@ pub fn restore(
         ),
     };
     let mut model = AtModel::with_solver(&calc, options.variant, &channels, alpha, options.solver)?;
-    if let Some(k) = &known {
+    if let Some(st) = start {
+        let k = known.clone().unwrap_or_else(|| vec![true; w * h]);
+        let u: Vec<Vec<f64>> = channels
+            .iter()
+            .zip(&st.u)
+            .map(|(ch, su)| {
+                ch.iter()
+                    .zip(&k)
+                    .zip(su)
+                    .map(|((&g, &k), &s)| if k { g } else { s })
+                    .collect()
+            })
+            .collect();
+        if st.u.len() != channels.len() || st.u.iter().any(|c| c.len() != w * h) {
+            return Err(PhaseFieldError::LengthMismatch {
+                what: "start u (one value per pixel and channel)",
+                expected: w * h * channels.len(),
+                got: st.u.iter().map(Vec::len).sum(),
+            });
+        }
+        model.set_u(u)?;
+        model.set_v(st.v.clone())?;
+    } else if let Some(k) = &known {
         let mut rng = crate::synthetic::Rng::new(options.seed);
         let u: Vec<Vec<f64>> = channels
             .iter()

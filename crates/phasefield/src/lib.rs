@@ -105,6 +105,7 @@
 
 #![warn(missing_docs)]
 
+pub mod coarse_to_fine;
 pub mod digital;
 mod error;
 mod gram;

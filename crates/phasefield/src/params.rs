@@ -11,8 +11,9 @@
 //!    r(α) = (1/|K|) Σ_{known pixels, channels} (u_α − g)² = τ σ̂²,
 //!    with τ = [`DISCREPANCY_TAU`] (< 1: an image with texture keeps some of what the
 //!    noise-level residual would remove; measured). r decreases with α (larger α: closer to
-//!    the data); the root is found by the secant method on (log α, log r), kept inside a
-//!    bracket, from α₀ = 0.1 · (0.1/σ̂), in at most [`MAX_EVALUATIONS`] full restorations, to
+//!    the data); the root is found by the secant method on (log α, log r) through the last
+//!    two runs (steps of at most ×8, kept inside the bracket once there is one), from
+//!    α₀ = 0.1 · (0.1/σ̂), in at most [`MAX_EVALUATIONS`] full restorations, to
 //!    a relative residual error of [`DISCREPANCY_RTOL`]; the run closest to the target is the
 //!    result. A run that ends at the cap says so ([`AutoParams::converged`] false).
 //!
@@ -167,20 +168,24 @@ pub fn restore_auto(
             hi = Some(point);
         }
         let t = target.ln();
-        alpha = match (lo, hi) {
-            (Some(a), Some(b)) => {
-                // secant between the bracket ends, pulled inside it
-                let x = a.0 + (t - a.1) * (b.0 - a.0) / (b.1 - a.1);
-                let (x0, x1) = (a.0.min(b.0), a.0.max(b.0));
-                let margin = 0.1 * (x1 - x0);
-                x.clamp(x0 + margin, x1 - margin).exp()
+        // the secant through the last two runs (r is a power of α to first order; measured
+        // exponents −0.1 to −1), else r ∝ 1/α; at most ×8 per step, inside the bracket
+        let slope = match tried.as_slice() {
+            [.., (a0, r0), (a1, r1)] if (a1 / a0).ln().abs() > 1e-12 => {
+                ((r1 / r0).ln() / (a1 / a0).ln()).min(-0.05)
             }
-            // one side only: r ∝ α^(−1) as a first guess, at most ×8 per step
-            (Some(a), None) => (a.0 + ((a.1 - t).min(8f64.ln()))).exp(),
-            (None, Some(b)) => (b.0 - ((t - b.1).min(8f64.ln()))).exp(),
-            (None, None) => unreachable!("one side was just set"),
+            _ => -1.0,
+        };
+        let step = ((t - point.1) / slope).clamp(-(8f64.ln()), 8f64.ln());
+        let mut x = point.0 + step;
+        if let (Some(a), Some(b)) = (lo, hi) {
+            let (x0, x1) = (a.0.min(b.0), a.0.max(b.0));
+            let margin = 0.1 * (x1 - x0);
+            x = x.clamp(x0 + margin, x1 - margin);
         }
-        .clamp(ALPHA_MIN, ALPHA_MAX);
+        alpha = x
+            .exp()
+            .clamp(ALPHA_MIN, ALPHA_MAX);
         if tried.iter().any(|&(a, _)| (a / alpha - 1.0).abs() < 1e-9) {
             break; // pinned at a bound of the α range
         }
