@@ -68,7 +68,7 @@ pub struct SegmentArgs {
     #[arg(long, default_value_t = segment::DEFAULT_MIN_SIZE)]
     pub min_size: usize,
     /// Images: join pixels by v as a merge probability (the co-association over N seeded
-    /// random samples that open each edge with probability v, joined at ≥ ½; docs/
+    /// random samples that open each edge with probability v⁴, joined at ≥ ½; docs/
     /// phasefield.md) instead of the --threshold rule. N = 64 when given without a value.
     #[arg(long, value_name = "N", num_args = 0..=1, default_missing_value = "64")]
     pub merge: Option<usize>,

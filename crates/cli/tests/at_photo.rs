@@ -135,7 +135,7 @@ fn params_auto_with_an_explicit_alpha_is_a_usage_error() {
 
 #[test]
 fn coarse_to_fine_needs_a_mask_and_fills_a_large_hole() {
-    let n = 48;
+    let n = 64;
     let clean = Image::new(
         n,
         n,
@@ -146,8 +146,8 @@ fn coarse_to_fine_needs_a_mask_and_fills_a_large_hole() {
     )
     .unwrap();
     let hole = |p: usize| {
-        let (x, y) = ((p % n) as f64 + 0.5 - 24.0, (p / n) as f64 + 0.5 - 24.0);
-        x * x + y * y < 14.0 * 14.0
+        let (x, y) = ((p % n) as f64 + 0.5 - 32.0, (p / n) as f64 + 0.5 - 32.0);
+        x * x + y * y < 18.0 * 18.0
     };
     let mask = Image::new(
         n,
@@ -203,12 +203,12 @@ fn coarse_to_fine_needs_a_mask_and_fills_a_large_hole() {
         "--json",
         "--coarse-to-fine",
     ]);
-    assert_eq!(c2f["coarse_to_fine_levels"], 1);
+    assert_eq!(c2f["coarse_to_fine_levels"], 2);
     let (pf, pc) = (
         fine["psnr_output"].as_f64().unwrap(),
         c2f["psnr_output"].as_f64().unwrap(),
     );
-    println!("hole of radius 14: fine {pf:.2} dB, coarse-to-fine {pc:.2} dB");
+    println!("hole of radius 18: fine {pf:.2} dB, coarse-to-fine {pc:.2} dB");
     assert!(pc > pf + 3.0, "coarse-to-fine {pc} vs fine {pf}");
     assert!(pc > 30.0, "{pc}");
 }

@@ -3,8 +3,12 @@
 //! 2018: "v is used as a probability of edge merge in a graph connected component
 //! algorithm").
 //!
-//! Every edge e between two adjacent u-cells carries pₑ = clamp(vₑ, 0, 1), with vₑ the edge's
-//! v as in [`crate::segment`] ((M01 v)ₑ for u2v0, v on the edge for u0v1). One *sample* opens
+//! Every edge e between two adjacent u-cells carries pₑ = clamp(vₑ, 0, 1)^γ, with vₑ the
+//! edge's v as in [`crate::segment`] ((M01 v)ₑ for u2v0, v on the edge for u0v1) and the
+//! sharpness γ (default 4). With γ = 1 (v itself as the probability) a long true contour
+//! leaks: v ≈ 0.05 on 100 edges leaves one of them open in 99 % of the samples (measured: the
+//! 48² test scene collapsed to one region); v⁴ ≈ 6·10⁻⁶ does not leak, while a contour of
+//! 40 edges at v = 0.45 (p = 0.04) is still open somewhere in 81 % of the samples. One *sample* opens
 //! each edge independently with probability pₑ and takes the connected components of the open
 //! edges (union–find). Over `samples` seeded samples, the *co-association* of an edge is the
 //! fraction of samples in which its two cells fall in the same component — through the edge
@@ -13,9 +17,9 @@
 //! small-region merge as [`crate::segment::segment`].
 //!
 //! Against the threshold rule (join when vₑ ≥ ½) this changes what separates two regions: a
-//! whole closed contour of low v. A contour whose v is only moderately low (0.3–0.5: the weak
+//! whole closed contour of low v. A contour whose v is only moderately low (0.4–0.5: the weak
 //! or spurious edges that noise, small λ or a large ε leave) has, somewhere along its n edges,
-//! open edges in almost every sample (the chance that all stay closed is Πₑ(1 − pₑ), tiny for
+//! open edges in most samples (the chance that all stay closed is Πₑ(1 − pₑ), small for
 //! long contours), so it does not separate; a contour of v ≈ 0, the true discontinuity set,
 //! stays closed. Isolated low-v crumbs are absorbed the same way. The estimate is random; with
 //! the default 64 samples the co-association's standard error is at most 1/16, and the result
@@ -39,6 +43,8 @@ pub struct MergeOptions {
     /// [`crate::segment::SegmentOptions::min_size`]. Default
     /// [`crate::segment::DEFAULT_MIN_SIZE`].
     pub min_size: usize,
+    /// The sharpness γ: the merge probability is clamp(v, 0, 1)^γ. Default 4.
+    pub sharpness: f64,
     /// The seed of the samples.
     pub seed: u64,
 }
@@ -49,6 +55,7 @@ impl Default for MergeOptions {
             samples: 64,
             consensus: 0.5,
             min_size: crate::segment::DEFAULT_MIN_SIZE,
+            sharpness: 4.0,
             seed: 1,
         }
     }
@@ -110,6 +117,7 @@ pub fn segment_by_merge<C: CellComplex + ?Sized>(
             reason: "must be in (0, 1]",
         });
     }
+    crate::error::positive("sharpness", options.sharpness)?;
     let nv = complex.num_cells(variant.v_degree());
     if v.len() != nv {
         return Err(PhaseFieldError::LengthMismatch {
@@ -129,7 +137,7 @@ pub fn segment_by_merge<C: CellComplex + ?Sized>(
     let pairs = adjacency(complex, variant)?;
     let p: Vec<f64> = edge_values(complex, variant, v)?
         .into_iter()
-        .map(|x| x.clamp(0.0, 1.0))
+        .map(|x| x.clamp(0.0, 1.0).powf(options.sharpness))
         .collect();
     let together = co_association(n, &pairs, &p, options.samples, options.seed);
     let mut uf = UnionFind::<usize>::new(n);
@@ -203,8 +211,8 @@ mod tests {
         let (centre, corner) = (10 + w * 8, 0);
         assert_ne!(m.labels[centre], m.labels[corner]);
         assert_eq!(m.labels, t.labels);
-        // v = 0.4 on the same contour: the threshold still cuts, the merge rule does not
-        let weak = square_contour(w, h, (5, 15, 4, 12), 0.4);
+        // v = 0.45 on the same contour: the threshold still cuts, the merge rule does not
+        let weak = square_contour(w, h, (5, 15, 4, 12), 0.45);
         let m = segment_image_by_merge(w, h, Variant::U2V0, &weak, &opts).unwrap();
         let t = segment_image(w, h, Variant::U2V0, &weak, &thr).unwrap();
         assert_eq!(m.regions, 1, "{:?}", m.sizes);

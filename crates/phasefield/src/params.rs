@@ -183,9 +183,7 @@ pub fn restore_auto(
             let margin = 0.1 * (x1 - x0);
             x = x.clamp(x0 + margin, x1 - margin);
         }
-        alpha = x
-            .exp()
-            .clamp(ALPHA_MIN, ALPHA_MAX);
+        alpha = x.exp().clamp(ALPHA_MIN, ALPHA_MAX);
         if tried.iter().any(|&(a, _)| (a / alpha - 1.0).abs() < 1e-9) {
             break; // pinned at a bound of the α range
         }
