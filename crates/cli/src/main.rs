@@ -22,6 +22,7 @@ mod builtin;
 mod convert;
 mod crossfield;
 mod denoise;
+mod denoise_auto;
 mod denoise_graph;
 mod denoise_tets;
 mod denoise_volume;

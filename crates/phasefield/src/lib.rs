@@ -111,15 +111,19 @@
 
 #![warn(missing_docs)]
 
+pub mod coarse_to_fine;
 pub mod digital;
 mod error;
 use stokes_dec::solve::gram;
 pub mod graph;
 pub mod images;
 mod linear;
+pub mod merge;
 pub mod mesh;
 mod model;
+pub mod noise;
 pub mod operators;
+pub mod params;
 pub mod segment;
 mod star_variance;
 pub mod surfaces;

@@ -52,7 +52,7 @@ pub struct Segmentation {
 /// The adjacent u-cell pairs: for u2v0 on an n-complex the n-cells sharing an (n−1)-cell
 /// (edges when n = 2, faces when n = 3), for u0v1 the endpoints of each edge; with the cell
 /// between them.
-fn adjacency<C: CellComplex + ?Sized>(
+pub(crate) fn adjacency<C: CellComplex + ?Sized>(
     complex: &C,
     variant: Variant,
 ) -> Result<Vec<(usize, usize, usize)>, PhaseFieldError> {
@@ -126,22 +126,53 @@ pub fn segment<C: CellComplex + ?Sized>(
     }
     let n = complex.num_cells(variant.u_degree_in(dim));
     let pairs = adjacency(complex, variant)?;
-    // u2v0: v on the shared (n−1)-cell is the mean over its vertices (M₀,ₙ₋₁ v)
-    let edge_v = |e: usize| -> Result<f64, PhaseFieldError> {
-        Ok(match variant {
-            Variant::U2V0 => {
-                let vs = complex.cell_vertices(dim - 1, e);
-                vs.iter().map(|&p| v[p as usize]).sum::<f64>() / vs.len().max(1) as f64
-            }
-            Variant::U0V1 => v[e],
-        })
-    };
+    let ev = edge_values(complex, variant, v)?;
     let mut uf = UnionFind::<usize>::new(n);
     for &(e, a, b) in &pairs {
-        if edge_v(e)? >= options.threshold {
+        if ev[e] >= options.threshold {
             uf.union(a, b);
         }
     }
+    Ok(merge_small_and_label(n, &pairs, uf, options.min_size))
+}
+
+/// v between adjacent u-cells: on every (n−1)-cell of an n-complex the mean of v over its
+/// vertices, (M₀,ₙ₋₁ v) (u2v0; M01 on surfaces), or on every edge v itself (u0v1).
+pub(crate) fn edge_values<C: CellComplex + ?Sized>(
+    complex: &C,
+    variant: Variant,
+    v: &[f64],
+) -> Result<Vec<f64>, PhaseFieldError> {
+    let dim = complex.dim();
+    if dim == 0 {
+        return Err(PhaseFieldError::InvalidParameter {
+            name: "complex",
+            value: "dimension 0".into(),
+            reason: "has no cells to separate",
+        });
+    }
+    Ok(match variant {
+        // u2v0: v on the shared (n−1)-cell is the mean over its vertices (M₀,ₙ₋₁ v)
+        Variant::U2V0 => (0..complex.num_cells(dim - 1))
+            .map(|e| {
+                let vs = complex.cell_vertices(dim - 1, e);
+                vs.iter().map(|&p| v[p as usize]).sum::<f64>() / vs.len().max(1) as f64
+            })
+            .collect(),
+        Variant::U0V1 => v.to_vec(),
+    })
+}
+
+/// From the joined components in `uf`: merges every component of fewer than `min_size`
+/// cells into the adjacent one it shares the most `pairs` with (ties: the larger, then the
+/// lower-numbered), smallest first, until none is left, and numbers the regions by their
+/// first cell.
+pub(crate) fn merge_small_and_label(
+    n: usize,
+    pairs: &[(usize, usize, usize)],
+    mut uf: UnionFind<usize>,
+    min_size: usize,
+) -> Segmentation {
     // merge the small components, smallest first, pass after pass
     loop {
         let mut size = vec![0usize; n];
@@ -153,15 +184,15 @@ pub fn segment<C: CellComplex + ?Sized>(
             break;
         }
         let mut shared: HashMap<(usize, usize), usize> = HashMap::new();
-        for &(_, a, b) in &pairs {
+        for &(_, a, b) in pairs {
             let (ra, rb) = (uf.find_mut(a), uf.find_mut(b));
             if ra == rb {
                 continue;
             }
-            if size[ra] < options.min_size {
+            if size[ra] < min_size {
                 *shared.entry((ra, rb)).or_default() += 1;
             }
-            if size[rb] < options.min_size {
+            if size[rb] < min_size {
                 *shared.entry((rb, ra)).or_default() += 1;
             }
         }
@@ -188,7 +219,7 @@ pub fn segment<C: CellComplex + ?Sized>(
             let (other, _) = best[&small];
             // earlier merges of this pass may have grown `small` past the minimum
             let (rs, ro) = (uf.find_mut(small), uf.find_mut(other));
-            if rs == ro || size[rs] >= options.min_size {
+            if rs == ro || size[rs] >= min_size {
                 continue;
             }
             let total = size[rs] + size[ro];
@@ -215,11 +246,11 @@ pub fn segment<C: CellComplex + ?Sized>(
         sizes[l] += 1;
         labels.push(l);
     }
-    Ok(Segmentation {
+    Segmentation {
         regions: sizes.len(),
         labels,
         sizes,
-    })
+    }
 }
 
 /// A distinct colour per label (hues spaced by the golden angle), for label images.
