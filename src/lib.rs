@@ -9,6 +9,7 @@
 //! - [`phasefield`] (`stokes-phasefield`): the Ambrosio–Tortorelli model.
 //! - [`topology`] (`stokes-topology`): exact integer homology (Betti numbers, torsion).
 //! - [`fields`] (`stokes-fields`): Ricci flow, connections, holonomy, cross fields.
+//! - `viz` (`stokes-viz`, feature `viz`): a software mesh renderer, SVG plots, colour maps.
 //!
 //! ```
 //! use stokes::complex::{generators, CellComplex};
@@ -18,11 +19,17 @@
 //! assert_eq!(calc.d::<D0>().unwrap().matrix().nrows(), torus.num_cells(1));
 //! ```
 
+#![cfg_attr(docsrs, feature(doc_cfg))]
+
 pub use stokes_complex as complex;
 pub use stokes_dec as dec;
 pub use stokes_fields as fields;
 pub use stokes_phasefield as phasefield;
 pub use stokes_topology as topology;
+/// Pictures of fields (the `stokes-viz` crate).
+#[cfg(feature = "viz")]
+#[cfg_attr(docsrs, doc(cfg(feature = "viz")))]
+pub use stokes_viz as viz;
 
 /// The code blocks of README.md, compiled and run as doctests.
 #[cfg(doctest)]

@@ -266,11 +266,11 @@ fn write_png(
         }
     }
     let data = MeshData::new(positions, faces);
-    let style = crate::render::Style {
+    let style = stokes_viz::Style {
         edges: false,
         ..Default::default()
     };
-    let img = crate::render::render(&data, Some(&colors), &style);
+    let img = stokes_viz::render(&data, Some(&colors), &style)?;
     stokes_complex::raster::write_image(path, &img, 8)?;
     Ok(())
 }

@@ -146,7 +146,7 @@ pub fn run(a: &FeaturesArgs) -> crate::CliResult<()> {
     m.face_colors = Some(
         f.surfel_v
             .iter()
-            .map(|&v| bytes(crate::render::viridis(v)))
+            .map(|&v| bytes(stokes_viz::viridis(v)))
             .collect(),
     );
     m.face_attributes = vec![

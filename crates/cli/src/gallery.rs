@@ -3,16 +3,14 @@
 //!
 //! The pictures and what each shows are listed on docs/gallery.md.
 
-use crate::plot::{Plot, Scale, Series, fitted_rate};
-use crate::render::{Mark, PALE, Style, loop_marks, render, render_marked, viridis};
 use clap::Args;
 use std::path::PathBuf;
 use std::time::Instant;
 use stokes_complex::io::MeshData;
 use stokes_complex::raster::write_image;
 use stokes_complex::{
-    Adjacency, CellComplex, DigitalSurface, EdgeLengths, Embedded, FaceList, Image, SurfaceMesh,
-    generators,
+    Adjacency, CellComplex, DigitalSurface, EdgeLengths, Embedded, Embedding, FaceList, Image,
+    SurfaceMesh, generators,
 };
 use stokes_dec::solve::PoissonSolver;
 use stokes_dec::spectrum::{EigenOptions, MassMatrix, smallest_eigenpairs};
@@ -27,6 +25,8 @@ use stokes_phasefield::images::{self, RestoreOptions};
 use stokes_phasefield::segment::{self, SegmentOptions};
 use stokes_phasefield::synthetic;
 use stokes_topology::harmonic::harmonic_basis_from_cohomology;
+use stokes_viz::{Mark, PALE, Style, loop_marks, render, render_marked, viridis};
+use stokes_viz::{Plot, Scale, Series, fitted_rate};
 
 mod helmholtz;
 
@@ -221,14 +221,14 @@ fn shapes(g: &mut Gallery) -> crate::CliResult<()> {
         ("genus2", "genus2.png"),
     ] {
         let mesh = crate::builtin::mesh(name)?;
-        g.png(file, &render(&mesh, None, &style))?;
+        g.png(file, &render(&mesh, None, &style)?)?;
     }
     let vol =
         crate::builtin::volume("voxel-torus")?.ok_or("the built-in voxel torus is missing")?;
     let surface = DigitalSurface::new(&vol.threshold(0), vol.spacing, Adjacency::Object6)?;
     g.png(
         "voxel-torus.png",
-        &render(&MeshData::from_surface(&surface), None, &style),
+        &render(&MeshData::from_surface(&surface), None, &style)?,
     )?;
     g.png("torus-eigenfunctions.png", &eigenfunctions(g.small)?)
 }
@@ -269,8 +269,8 @@ fn eigenfunctions(small: bool) -> crate::CliResult<Image> {
                 continue;
             }
             let phi = pairs.vector(j);
-            let colors = crate::render::vertex_function_colors(&mesh, phi);
-            tiles.push(render(&mesh, Some(&colors), &tile));
+            let colors = stokes_viz::vertex_function_colors(&mesh, phi)?;
+            tiles.push(render(&mesh, Some(&colors), &tile)?);
         }
         if !tiles.is_empty() {
             rows.push(hstack(&tiles)?);
@@ -352,7 +352,7 @@ fn generators_picture(g: &mut Gallery) -> crate::CliResult<()> {
     let marks = loop_marks(s.positions(), &vertex_loops, width);
     g.png_cropped(
         "genus2-generators.png",
-        &render_marked(&mesh, Some(&colors), &g.large_style(), &marks),
+        &render_marked(&mesh, Some(&colors), &g.large_style(), &marks)?,
     )
 }
 
@@ -368,36 +368,9 @@ fn centroid(s: &Embedded<SurfaceMesh>, f: usize) -> [f64; 3] {
     c
 }
 
-fn face_area(s: &Embedded<SurfaceMesh>, f: usize) -> f64 {
-    let vs = s.face_vertices(f);
-    let p = s.positions();
-    let a = p[vs[0] as usize];
-    let mut area = 0.0;
-    for k in 1..vs.len().saturating_sub(1) {
-        let (b, c) = (p[vs[k] as usize], p[vs[k + 1] as usize]);
-        let u = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
-        let v = [c[0] - a[0], c[1] - a[1], c[2] - a[2]];
-        area += 0.5
-            * norm([
-                u[1] * v[2] - u[2] * v[1],
-                u[2] * v[0] - u[0] * v[2],
-                u[0] * v[1] - u[1] * v[0],
-            ]);
-    }
-    area
-}
-
-/// The unit normal of a face (Newell's formula), zero for a degenerate face.
+/// The unit normal of a face (its vector area, normalised), zero for a degenerate face.
 fn face_normal(s: &Embedded<SurfaceMesh>, f: usize) -> [f64; 3] {
-    let vs = s.face_vertices(f);
-    let p = s.positions();
-    let mut n = [0.0; 3];
-    for i in 0..vs.len() {
-        let (a, b) = (p[vs[i] as usize], p[vs[(i + 1) % vs.len()] as usize]);
-        n[0] += (a[1] - b[1]) * (a[2] + b[2]);
-        n[1] += (a[2] - b[2]) * (a[0] + b[0]);
-        n[2] += (a[0] - b[0]) * (a[1] + b[1]);
-    }
+    let n = s.face_vector_area(f);
     let l = norm(n);
     if l > 0.0 { n.map(|x| x / l) } else { [0.0; 3] }
 }
@@ -434,7 +407,7 @@ fn harmonic_picture(g: &mut Gallery) -> crate::CliResult<()> {
             .collect();
         let marks = arrow_marks(&s, &sharp, hi, g.small);
         panels.push(crop(
-            &render_marked(&mesh, Some(&colors), &style, &marks),
+            &render_marked(&mesh, Some(&colors), &style, &marks)?,
             12,
         )?);
     }
@@ -456,7 +429,7 @@ fn arrow_marks(s: &Embedded<SurfaceMesh>, field: &[[f64; 3]], hi: f64, small: bo
     let dark = [0.05, 0.05, 0.05];
     for f in 0..s.num_cells(2) {
         let c = centroid(s, f);
-        let l = 1.6 * face_area(s, f).sqrt() / hi;
+        let l = 1.6 * s.face_area(f).sqrt() / hi;
         let d = field[f].map(|x| 0.5 * l * x);
         let (tail, tip) = (
             [c[0] - d[0], c[1] - d[1], c[2] - d[2]],
@@ -558,7 +531,7 @@ fn cross_fields(g: &mut Gallery) -> crate::CliResult<()> {
     let marks = cross_marks(&s, &conn, &cf.field, g.small)?;
     g.png_cropped(
         "crossfield-cube.png",
-        &render_marked(&mesh, Some(&colors), &style, &marks),
+        &render_marked(&mesh, Some(&colors), &style, &marks)?,
     )?;
 
     let s = generators::genus_surface(2, if g.small { 2 } else { 4 })?;
@@ -576,7 +549,7 @@ fn cross_fields(g: &mut Gallery) -> crate::CliResult<()> {
     let marks = cross_marks(&s, &conn, &sm.field, g.small)?;
     g.png_cropped(
         "crossfield-smoothest.png",
-        &render_marked(&mesh, Some(&colors), &style, &marks),
+        &render_marked(&mesh, Some(&colors), &style, &marks)?,
     )
 }
 
@@ -652,7 +625,7 @@ fn ricci(g: &mut Gallery) -> crate::CliResult<()> {
     style.edges = false;
     g.png_cropped(
         "ricci-layout.png",
-        &render_marked(&data, Some(&colors), &style, &marks),
+        &render_marked(&data, Some(&colors), &style, &marks)?,
     )?;
     // the surface coloured by u, the cones marked
     let mesh = MeshData::from_surface(&s);
@@ -672,7 +645,7 @@ fn ricci(g: &mut Gallery) -> crate::CliResult<()> {
         .collect();
     g.png_cropped(
         "ricci-u.png",
-        &render_marked(&mesh, Some(&colors), &g.large_style(), &dots),
+        &render_marked(&mesh, Some(&colors), &g.large_style(), &dots)?,
     )?;
 
     let (nu, nv) = if g.small { (16, 8) } else { (48, 16) };
@@ -804,69 +777,6 @@ mod tests {
         assert!(pts[0][1] > pts[1][1] && pts[1][1] > pts[2][1], "{pts:?}");
         let r = fitted_rate(&pts).unwrap();
         assert!((1.5..2.6).contains(&r), "rate {r}");
-    }
-
-    /// A 6 × 6 square at z = 0.5 and a small triangle at z = −0.5 (so the view is 3-D).
-    fn slab() -> MeshData {
-        let positions = vec![
-            [-3.0, -3.0, 0.5],
-            [3.0, -3.0, 0.5],
-            [3.0, 3.0, 0.5],
-            [-3.0, 3.0, 0.5],
-            [2.9, 2.9, -0.5],
-            [3.0, 2.9, -0.5],
-            [3.0, 3.0, -0.5],
-        ];
-        let mut faces = FaceList::new();
-        faces.push(&[0, 1, 2, 3]);
-        faces.push(&[4, 5, 6]);
-        MeshData::new(positions, faces)
-    }
-
-    #[test]
-    fn marks_share_the_camera_and_the_depth_of_the_faces() {
-        let mesh = slab();
-        let style = Style {
-            width: 120,
-            height: 90,
-            edges: true,
-        };
-        let plain = render(&mesh, None, &style);
-        // no marks: exactly the picture of `render`
-        assert_eq!(render_marked(&mesh, None, &style, &[]).data(), plain.data());
-        let red = [1.0, 0.0, 0.0];
-        let seg = |z: f64| Mark::Segment {
-            a: [-0.5, 0.0, z],
-            b: [0.5, 0.0, z],
-            color: red,
-            width: 3.0,
-        };
-        // under the square: hidden, nothing changes
-        let hidden = render_marked(&mesh, None, &style, &[seg(-0.4)]);
-        assert_eq!(hidden.data(), plain.data());
-        // on the square: drawn
-        let shown = render_marked(&mesh, None, &style, &[seg(0.5)]);
-        let reds = (0..90 * 120)
-            .filter(|&i| {
-                let d = &shown.data()[3 * i..3 * i + 3];
-                d[0] > 0.9 && d[1] < 0.1 && d[2] < 0.1
-            })
-            .count();
-        assert!(reds > 10, "{reds} red pixels");
-        // a dot on the square is drawn, one under it is not
-        let dot = |z: f64| Mark::Dot {
-            at: [0.0, 0.0, z],
-            radius: 4.0,
-            color: red,
-        };
-        assert_ne!(
-            render_marked(&mesh, None, &style, &[dot(0.5)]).data(),
-            plain.data()
-        );
-        assert_eq!(
-            render_marked(&mesh, None, &style, &[dot(-0.4)]).data(),
-            plain.data()
-        );
     }
 
     #[test]

@@ -406,13 +406,13 @@ pub fn run(a: &HarmonicArgs) -> crate::CliResult<()> {
         let hi = mags.iter().copied().fold(0.0f64, f64::max);
         let colors: Vec<[f64; 3]> = mags
             .iter()
-            .map(|&m| crate::render::viridis(if hi > 0.0 { m / hi } else { 0.0 }))
+            .map(|&m| stokes_viz::viridis(if hi > 0.0 { m / hi } else { 0.0 }))
             .collect();
-        let style = crate::render::Style {
+        let style = stokes_viz::Style {
             edges: mesh.faces.len() <= 5000,
             ..Default::default()
         };
-        let img = crate::render::render(&mesh, Some(&colors), &style);
+        let img = stokes_viz::render(&mesh, Some(&colors), &style)?;
         stokes_complex::raster::write_image(png, &img, 8)?;
         crate::note!("wrote {}", png.display());
     }

@@ -120,13 +120,13 @@ fn draw_generators(
     loops: &[EdgePath],
     path: &std::path::Path,
 ) -> crate::CliResult<()> {
-    use crate::render::{PALE, Style, loop_marks, render_marked};
+    use stokes_viz::{PALE, Style, loop_marks, render_marked};
     let style = Style::default();
     let width = 2.5 * style.width as f64 / 800.0;
     let vertex_loops: Vec<&[usize]> = loops.iter().map(|l| l.vertices.as_slice()).collect();
     let marks = loop_marks(&mesh.positions, &vertex_loops, width.max(1.5));
     let colors = vec![PALE; mesh.faces.len()];
-    let img = render_marked(mesh, Some(&colors), &style, &marks);
+    let img = render_marked(mesh, Some(&colors), &style, &marks)?;
     stokes_complex::raster::write_image(path, &img, 8)?;
     crate::note!("wrote {} ({} loops drawn)", path.display(), loops.len());
     Ok(())

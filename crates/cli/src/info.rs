@@ -213,7 +213,7 @@ pub fn run(a: &InfoArgs) -> crate::CliResult<()> {
     report.insert("input".into(), json!(name));
     if let Some(path) = &a.png {
         let (mesh, colors) = picture_mesh(&input, a.input.threshold)?;
-        let img = crate::render::render(&mesh, colors.as_deref(), &crate::render::Style::default());
+        let img = stokes_viz::render(&mesh, colors.as_deref(), &stokes_viz::Style::default())?;
         stokes_complex::raster::write_image(path, &img, 8)?;
         crate::note!("wrote {}", path.display());
     }

@@ -187,9 +187,7 @@ pub(crate) fn check_ext(path: &Path, ext: &str) -> crate::CliResult<()> {
 }
 
 /// A colour in [0, 1]³ as bytes.
-pub(crate) fn bytes(c: [f64; 3]) -> [u8; 3] {
-    c.map(|x| (x.clamp(0.0, 1.0) * 255.0).round() as u8)
-}
+pub(crate) use stokes_viz::to_bytes as bytes;
 
 /// The progress bar over rounds, on stderr; hidden with `--json` or off a terminal.
 pub(crate) fn progress(rounds: usize, hidden: bool) -> ProgressBar {
@@ -225,15 +223,11 @@ pub(crate) fn with_positions(data: &MeshData, positions: &[[f64; 3]]) -> MeshDat
 /// The mesh with v as colours and `v` properties, per vertex and per face.
 pub(crate) fn v_mesh(data: &MeshData, r: &MeshRestoration) -> MeshData {
     let mut m = MeshData::new(r.positions.clone(), data.faces.clone());
-    m.vertex_colors = Some(
-        r.v.iter()
-            .map(|&v| bytes(crate::render::viridis(v)))
-            .collect(),
-    );
+    m.vertex_colors = Some(r.v.iter().map(|&v| bytes(stokes_viz::viridis(v))).collect());
     m.face_colors = Some(
         r.face_v
             .iter()
-            .map(|&v| bytes(crate::render::viridis(v)))
+            .map(|&v| bytes(stokes_viz::viridis(v)))
             .collect(),
     );
     m.vertex_attributes = vec![Attribute::new("v", r.v.clone())];
@@ -243,8 +237,8 @@ pub(crate) fn v_mesh(data: &MeshData, r: &MeshRestoration) -> MeshData {
 
 /// Draws `mesh` with the faces coloured by `face_v` (viridis) into `path`.
 pub(crate) fn draw(path: &Path, mesh: &MeshData, face_v: &[f64]) -> crate::CliResult<()> {
-    let colours: Vec<[f64; 3]> = face_v.iter().map(|&v| crate::render::viridis(v)).collect();
-    let img = crate::render::render(mesh, Some(&colours), &crate::render::Style::default());
+    let colours: Vec<[f64; 3]> = face_v.iter().map(|&v| stokes_viz::viridis(v)).collect();
+    let img = stokes_viz::render(mesh, Some(&colours), &stokes_viz::Style::default())?;
     stokes_complex::raster::write_image(path, &img, 8)?;
     Ok(())
 }

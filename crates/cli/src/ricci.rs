@@ -239,9 +239,9 @@ pub fn run(a: &RicciArgs) -> crate::CliResult<()> {
         let span = (hi - lo).max(1e-12);
         let colors: Vec<[f64; 3]> = fu
             .iter()
-            .map(|&x| crate::render::viridis((x - lo) / span))
+            .map(|&x| stokes_viz::viridis((x - lo) / span))
             .collect();
-        let img = crate::render::render(&data, Some(&colors), &crate::render::Style::default());
+        let img = stokes_viz::render(&data, Some(&colors), &stokes_viz::Style::default())?;
         stokes_complex::raster::write_image(png, &img, 8)?;
         crate::note!("wrote {}", png.display());
     }

@@ -131,7 +131,7 @@ fn run_mesh(a: &SegmentArgs, path: &std::path::Path) -> crate::CliResult<()> {
     if let Some(p) = &a.png {
         let colors: Vec<[f64; 3]> = s.labels.iter().map(|&l| segment::label_colour(l)).collect();
         let picture = MeshData::new(r.positions.clone(), input.data.faces.clone());
-        let img = crate::render::render(&picture, Some(&colors), &crate::render::Style::default());
+        let img = stokes_viz::render(&picture, Some(&colors), &stokes_viz::Style::default())?;
         stokes_complex::raster::write_image(p, &img, 8)?;
         written.push(p.display().to_string());
     }

@@ -307,7 +307,7 @@ fn draw(mesh: &MeshData, p: &EigenPairs, kernel: usize) -> crate::CliResult<Imag
     let shown: Vec<usize> = (first..p.len()).take(8).collect();
     let cols = shown.len().clamp(1, 4);
     let rows = shown.len().div_ceil(4).max(1);
-    let style = crate::render::Style {
+    let style = stokes_viz::Style {
         width: 400,
         height: 300,
         edges: mesh.faces.len() <= 1500,
@@ -316,8 +316,8 @@ fn draw(mesh: &MeshData, p: &EigenPairs, kernel: usize) -> crate::CliResult<Imag
     let mut rgb = vec![1.0f64; cols * w * rows * h * 3];
     for (t, &j) in shown.iter().enumerate() {
         let phi = p.vector(j);
-        let colors = crate::render::vertex_function_colors(mesh, phi);
-        let tile = crate::render::render(mesh, Some(&colors), &style);
+        let colors = stokes_viz::vertex_function_colors(mesh, phi)?;
+        let tile = stokes_viz::render(mesh, Some(&colors), &style)?;
         let (ox, oy) = ((t % 4) * w, (t / 4) * h);
         let data = tile.data();
         for y in 0..h {

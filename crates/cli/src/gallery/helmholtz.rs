@@ -4,8 +4,6 @@
 //! one arrow per face stays legible.
 
 use super::{Gallery, arrow_marks, crop, hstack, norm, vstack};
-use crate::render::render_marked;
-use crate::render::viridis;
 use std::f64::consts::TAU;
 use stokes_complex::io::MeshData;
 use stokes_complex::{Embedded, SurfaceMesh};
@@ -14,6 +12,8 @@ use stokes_topology::EdgePath;
 use stokes_topology::cohomology::period;
 use stokes_topology::harmonic::harmonic_basis_from_cohomology;
 use stokes_topology::hodge::HodgeSolver;
+use stokes_viz::render_marked;
+use stokes_viz::viridis;
 
 /// The radii R > r of the torus of revolution.
 const R: f64 = 2.0;
@@ -164,7 +164,7 @@ pub(super) fn pictures(g: &mut Gallery) -> crate::CliResult<()> {
             .map(|&v| viridis(if hi > 0.0 { norm(v) / hi } else { 0.0 }))
             .collect();
         let marks = arrow_marks(&s, field, hi, g.small);
-        crop(&render_marked(&mesh, Some(&colors), &style, &marks), 12)
+        crop(&render_marked(&mesh, Some(&colors), &style, &marks)?, 12)
     };
     let panels: Vec<stokes_complex::Image> =
         sharp.iter().map(|f| panel(f)).collect::<Result<_, _>>()?;

@@ -1,6 +1,7 @@
 //! A small hand-written SVG line-plot writer for convergence plots: linear or logarithmic
 //! axes with ticks and grid lines, one polyline (with point markers) per series, a legend.
 
+use crate::VizError;
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -41,11 +42,14 @@ pub struct Plot {
 }
 
 /// Why a plot cannot be drawn; names the offending series and point.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum PlotError {
     /// No series has a point.
+    #[error("the plot has no data points")]
     Empty,
     /// A coordinate is NaN or infinite.
+    #[error("series {series}, point {point}: a coordinate is not finite")]
     NonFinite {
         /// The series' index.
         series: usize,
@@ -53,6 +57,7 @@ pub enum PlotError {
         point: usize,
     },
     /// A coordinate on a logarithmic axis is zero or negative.
+    #[error("series {series}, point {point}: {axis} = {value} on a logarithmic axis (must be > 0)")]
     NonPositive {
         /// The series' index.
         series: usize,
@@ -64,31 +69,6 @@ pub enum PlotError {
         value: f64,
     },
 }
-
-impl std::fmt::Display for PlotError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            PlotError::Empty => write!(f, "the plot has no data points"),
-            PlotError::NonFinite { series, point } => {
-                write!(
-                    f,
-                    "series {series}, point {point}: a coordinate is not finite"
-                )
-            }
-            PlotError::NonPositive {
-                series,
-                point,
-                axis,
-                value,
-            } => write!(
-                f,
-                "series {series}, point {point}: {axis} = {value} on a logarithmic axis (must be > 0)"
-            ),
-        }
-    }
-}
-
-impl std::error::Error for PlotError {}
 
 /// Page size and margins (pixels).
 const WIDTH: f64 = 640.0;
@@ -453,7 +433,7 @@ impl Plot {
     ///
     /// # Errors
     /// As [`to_svg`](Self::to_svg); the write's I/O error naming the path.
-    pub fn write(&self, path: &Path) -> crate::CliResult<()> {
+    pub fn write(&self, path: &Path) -> Result<(), VizError> {
         let svg = self.to_svg()?;
         stokes_complex::io::write_atomic(path, |w| {
             w.write_all(svg.as_bytes())

@@ -1,6 +1,8 @@
 //! A small software renderer: meshes to PNG pictures with a fixed camera that frames the
 //! object, two-sided Lambert shading and the polygon edges drawn on top.
 
+use crate::VizError;
+use crate::colour::LOOP_COLORS;
 use stokes_complex::Image;
 use stokes_complex::io::MeshData;
 
@@ -49,7 +51,14 @@ fn unit(a: V3) -> V3 {
 
 /// Renders the faces of `mesh` (a surface; tetrahedral meshes draw their boundary faces if
 /// given as faces) with one colour per face (RGB in [0, 1]); `None` paints them all blue.
-pub fn render(mesh: &MeshData, face_colors: Option<&[[f64; 3]]>, style: &Style) -> Image {
+///
+/// # Errors
+/// As [`render_marked`].
+pub fn render(
+    mesh: &MeshData,
+    face_colors: Option<&[[f64; 3]]>,
+    style: &Style,
+) -> Result<Image, VizError> {
     render_marked(mesh, face_colors, style, &[])
 }
 
@@ -138,34 +147,6 @@ fn raster_triangle(
             rgb[3 * i..3 * i + 3].copy_from_slice(&c);
         }
     }
-}
-
-/// A perceptually ordered colour map for scalar fields, close to matplotlib's viridis: dark
-/// blue (0) through teal and green to yellow (1); values outside [0, 1] are clamped and NaN
-/// is drawn grey. Piecewise linear between eight anchor colours.
-pub fn viridis(t: f64) -> [f64; 3] {
-    const ANCHORS: [[f64; 3]; 8] = [
-        [0.267, 0.005, 0.329],
-        [0.275, 0.194, 0.497],
-        [0.213, 0.359, 0.552],
-        [0.153, 0.498, 0.558],
-        [0.122, 0.633, 0.530],
-        [0.288, 0.758, 0.428],
-        [0.626, 0.854, 0.223],
-        [0.993, 0.906, 0.144],
-    ];
-    if t.is_nan() {
-        return [0.5, 0.5, 0.5];
-    }
-    let s = t.clamp(0.0, 1.0) * (ANCHORS.len() - 1) as f64;
-    let i = (s.floor() as usize).min(ANCHORS.len() - 2);
-    let f = s - i as f64;
-    let (a, b) = (ANCHORS[i], ANCHORS[i + 1]);
-    [
-        a[0] + f * (b[0] - a[0]),
-        a[1] + f * (b[1] - a[1]),
-        a[2] + f * (b[2] - a[2]),
-    ]
 }
 
 /// A mark drawn over a rendered mesh, in the mesh's own 3-D coordinates and seen through the
@@ -275,19 +256,25 @@ impl Camera {
 
 /// Renders `mesh` as [`render`] does (the `Camera` framing, two-sided Lambert shading of
 /// each polygon's Newell normal, edges on top; a blank picture for a mesh without faces or
-/// with a face index out of range), then draws `marks` over it: segments with a depth test against the surface (a tolerance of 1 % of
+/// with a face index out of range; faces past the end of `face_colors` are blue), then draws `marks` over it: segments with a depth test against the surface (a tolerance of 1 % of
 /// the bounding radius, so that curves lying on the surface stay visible), then dots on top.
 pub fn render_marked(
     mesh: &MeshData,
     face_colors: Option<&[[f64; 3]]>,
     style: &Style,
     marks: &[Mark],
-) -> Image {
+) -> Result<Image, VizError> {
     let (w, h) = (style.width, style.height);
+    if w == 0 || h == 0 || w.saturating_mul(h) > crate::MAX_PIXELS {
+        return Err(VizError::PictureSize {
+            width: w,
+            height: h,
+        });
+    }
     let mut rgb = vec![1.0f64; w * h * 3];
     let mut depth = vec![f64::INFINITY; w * h];
     let Some(cam) = Camera::framing(mesh, w, h) else {
-        return Image::new(w, h, 3, rgb).expect("valid size");
+        return picture(w, h, rgb);
     };
     let p = &mesh.positions;
     let light = unit([
@@ -397,40 +384,16 @@ pub fn render_marked(
             }
         }
     }
-    Image::new(w, h, 3, rgb).expect("valid size")
+    picture(w, h, rgb)
 }
 
-/// One colour per face for the vertex function `phi` (one value per vertex of `mesh`): the
-/// [`viridis`] colour of the face's vertex mean, the range [min φ, max φ] mapped to [0, 1]
-/// (a constant φ maps to its offset from the minimum, i.e. 0).
-pub(crate) fn vertex_function_colors(mesh: &MeshData, phi: &[f64]) -> Vec<[f64; 3]> {
-    let (lo, hi) = phi
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
-            (a.min(v), b.max(v))
-        });
-    let span = if hi > lo { hi - lo } else { 1.0 };
-    mesh.faces
-        .iter()
-        .map(|f| {
-            let mean = f.iter().map(|&v| phi[v as usize]).sum::<f64>() / f.len() as f64;
-            viridis((mean - lo) / span)
-        })
-        .collect()
+/// The RGB picture of `w × h` pixels (sizes checked by the caller).
+fn picture(w: usize, h: usize, rgb: Vec<f64>) -> Result<Image, VizError> {
+    Image::new(w, h, 3, rgb).map_err(|_| VizError::PictureSize {
+        width: w,
+        height: h,
+    })
 }
-
-/// Distinct colours for curves drawn on a surface (loops, generators), cycled.
-pub const LOOP_COLORS: [[f64; 3]; 6] = [
-    [0.84, 0.15, 0.16],
-    [0.17, 0.63, 0.17],
-    [0.12, 0.47, 0.71],
-    [1.0, 0.5, 0.05],
-    [0.58, 0.40, 0.74],
-    [0.09, 0.75, 0.81],
-];
-
-/// The pale face colour under drawn curves.
-pub const PALE: [f64; 3] = [0.86, 0.86, 0.84];
 
 /// The segments of a polyline through `vertices` (indices into `positions`).
 pub fn polyline_marks(
