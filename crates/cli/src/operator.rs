@@ -369,11 +369,7 @@ fn form_names() -> String {
 }
 
 fn describe(c: CellIndex) -> String {
-    if c.dual {
-        format!("dual cells of the primal {}-cells", c.degree)
-    } else {
-        format!("primal {}-cells", c.degree)
-    }
+    c.to_string()
 }
 
 fn write_cells(

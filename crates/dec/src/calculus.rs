@@ -6,16 +6,19 @@ use crate::dual::{Circumcentric, DualStructure, Volumes};
 use crate::form::Form;
 use crate::geometry::Geometry;
 use crate::matrix::Matrix;
+use crate::named::Registered;
 use crate::operator::{Operator, Space};
 use std::collections::HashMap;
+use std::convert::Infallible;
 use std::marker::PhantomData;
 use std::sync::atomic::{AtomicU64, Ordering};
-use std::sync::{Arc, Mutex, OnceLock};
+use std::sync::{Arc, Mutex, OnceLock, PoisonError, RwLock};
 
 static NEXT_ID: AtomicU64 = AtomicU64::new(1);
 
-/// The operators a calculus caches, by kind and degree.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+/// The operators a calculus caches, by kind and degree (or, for a registered operator, by
+/// name).
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
 enum Key {
     D(usize),
     DualD(usize),
@@ -24,6 +27,7 @@ enum Key {
     Codiff(usize),
     Laplacian(usize),
     M01,
+    Named(String),
 }
 
 /// Discrete exterior calculus on one complex of dimension `N::N`: the complex with its metric
@@ -65,6 +69,7 @@ pub struct Calculus<G: Geometry, N: Dimension> {
     id: u64,
     volumes: OnceLock<Result<Volumes, DecError>>,
     cache: Mutex<HashMap<Key, Arc<Matrix>>>,
+    registered: RwLock<Vec<Registered<G, N>>>,
     _n: PhantomData<N>,
 }
 
@@ -92,7 +97,9 @@ impl<G: Geometry, N: Dimension> Calculus<G, N> {
     /// The calculus with a chosen dual structure.
     ///
     /// # Errors
-    /// [`DecError::DimensionMismatch`] if the complex's dimension is not `N::N`.
+    /// [`DecError::DimensionMismatch`] if the complex's dimension is not `N::N`;
+    /// [`DecError::Complex`] if it does not provide its boundary operators ∂₁ … ∂ₙ (which is
+    /// what makes [`d`](Self::d) and [`dual_d`](Self::dual_d) infallible).
     pub fn with_dual(geometry: G, dual: impl DualStructure + 'static) -> Result<Self, DecError> {
         if geometry.dim() != N::N {
             return Err(DecError::DimensionMismatch {
@@ -100,14 +107,28 @@ impl<G: Geometry, N: Dimension> Calculus<G, N> {
                 got: geometry.dim(),
             });
         }
+        for k in 1..=N::N {
+            geometry.boundary(k)?;
+        }
         Ok(Calculus {
             geometry,
             dual: Arc::new(dual),
             id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
             volumes: OnceLock::new(),
             cache: Mutex::new(HashMap::new()),
+            registered: RwLock::new(Vec::new()),
             _n: PhantomData,
         })
+    }
+
+    /// The operators registered on this calculus.
+    pub(crate) fn registered(&self) -> &RwLock<Vec<Registered<G, N>>> {
+        &self.registered
+    }
+
+    /// The identity of this calculus (forms and operators carry it).
+    pub(crate) fn id(&self) -> u64 {
+        self.id
     }
 
     /// The complex with its metric.
@@ -200,17 +221,46 @@ impl<G: Geometry, N: Dimension> Calculus<G, N> {
         )
     }
 
-    fn cached(
+    /// The cached matrix under `key`, built by `build` on first request. The cache is only
+    /// locked to look up and to insert (never while building), so a poisoned lock still holds
+    /// a consistent map and is used as is.
+    fn cached<E>(
         &self,
         key: Key,
-        build: impl FnOnce() -> Result<Matrix, DecError>,
-    ) -> Result<Arc<Matrix>, DecError> {
-        if let Some(m) = self.cache.lock().map_err(poisoned)?.get(&key) {
+        build: impl FnOnce() -> Result<Matrix, E>,
+    ) -> Result<Arc<Matrix>, E> {
+        let lock = || self.cache.lock().unwrap_or_else(PoisonError::into_inner);
+        if let Some(m) = lock().get(&key) {
             return Ok(m.clone());
         }
         let m = Arc::new(build()?);
-        self.cache.lock().map_err(poisoned)?.insert(key, m.clone());
+        lock().insert(key, m.clone());
         Ok(m)
+    }
+
+    /// A registered operator's matrix, cached under its name.
+    pub(crate) fn cached_named(
+        &self,
+        name: &str,
+        build: impl FnOnce() -> Result<Arc<Matrix>, DecError>,
+    ) -> Result<Arc<Matrix>, DecError> {
+        let key = Key::Named(name.to_string());
+        let lock = || self.cache.lock().unwrap_or_else(PoisonError::into_inner);
+        if let Some(m) = lock().get(&key) {
+            return Ok(m.clone());
+        }
+        let m = build()?;
+        lock().insert(key, m.clone());
+        Ok(m)
+    }
+
+    /// ∂ₖ, which [`with_dual`](Self::with_dual) checked to exist for 1 ≤ k ≤ n.
+    fn checked_boundary(&self, k: usize) -> &stokes_complex::Incidence {
+        match self.geometry.boundary(k) {
+            Ok(b) => b,
+            // with_dual refused a geometry without ∂₁ … ∂ₙ; callers pass 1 ≤ k ≤ n
+            Err(e) => unreachable!("boundary {k} was checked when the calculus was built: {e}"),
+        }
     }
 
     fn typed<A: Space, B: Space>(&self, m: Arc<Matrix>) -> Operator<A, B> {
@@ -219,28 +269,35 @@ impl<G: Geometry, N: Dimension> Calculus<G, N> {
 
     // ---- untyped builders (degrees as numbers), used by the typed API and by name ----
 
-    /// dₖ as a matrix (n_{k+1} × n_k).
-    pub(crate) fn d_matrix(&self, k: usize) -> Result<Arc<Matrix>, DecError> {
-        self.cached(Key::D(k), || {
-            Ok(Matrix::from_incidence(
-                self.geometry.boundary(k + 1)?,
+    /// dₖ as a matrix (n_{k+1} × n_k), k < n.
+    pub(crate) fn d_shared(&self, k: usize) -> Arc<Matrix> {
+        let Ok(m) = self.cached(Key::D(k), || {
+            Ok::<_, Infallible>(Matrix::from_incidence(
+                self.checked_boundary(k + 1),
                 true,
                 1.0,
             ))
-        })
+        });
+        m
     }
 
-    /// The dual exterior derivative on dual j-forms: (−1)ⁿ⁻ʲ ∂ₙ₋ⱼ.
-    pub(crate) fn dual_d_matrix(&self, j: usize) -> Result<Arc<Matrix>, DecError> {
+    /// dₖ as a matrix, for the builders that chain fallible steps.
+    pub(crate) fn d_matrix(&self, k: usize) -> Result<Arc<Matrix>, DecError> {
+        Ok(self.d_shared(k))
+    }
+
+    /// The dual exterior derivative on dual j-forms: (−1)ⁿ⁻ʲ ∂ₙ₋ⱼ, j < n.
+    pub(crate) fn dual_d_matrix(&self, j: usize) -> Arc<Matrix> {
         let n = N::N;
-        self.cached(Key::DualD(j), || {
+        let Ok(m) = self.cached(Key::DualD(j), || {
             let s = if (n - j) % 2 == 0 { 1.0 } else { -1.0 };
-            Ok(Matrix::from_incidence(
-                self.geometry.boundary(n - j)?,
+            Ok::<_, Infallible>(Matrix::from_incidence(
+                self.checked_boundary(n - j),
                 false,
                 s,
             ))
-        })
+        });
+        m
     }
 
     fn star_values(&self, k: usize) -> Result<Vec<f64>, DecError> {
@@ -356,26 +413,28 @@ impl<G: Geometry, N: Dimension> Calculus<G, N> {
     /// ```
     ///
     /// # Errors
-    /// Only if the complex's incidence is unavailable (it always is for valid complexes).
-    pub fn d<D: Succ>(&self) -> Result<Operator<Form<D, Primal>, Form<D::Next, Primal>>, DecError>
+    /// Never: the error type is [`Infallible`] ([`with_dual`](Self::with_dual) checked the
+    /// incidence), so `let Ok(d0) = calc.d::<D0>();` is irrefutable and `.unwrap()` cannot
+    /// panic; the `Result` keeps the calls written as `calc.d::<D0>()?` compiling.
+    pub fn d<D: Succ>(&self) -> Result<Operator<Form<D, Primal>, Form<D::Next, Primal>>, Infallible>
     where
         D::Next: InDim<N>,
     {
-        Ok(self.typed(self.d_matrix(D::K)?))
+        Ok(self.typed(self.d_shared(D::K)))
     }
 
     /// The dual exterior derivative d̃ⱼ = (−1)ⁿ⁻ʲ ∂ₙ₋ⱼ on dual j-forms (Hirani's sign, which
     /// makes δ = (−1)ⁿ⁽ᵏ⁺¹⁾⁺¹ ⋆̃ d̃ ⋆ the adjoint of d).
     ///
     /// # Errors
-    /// As [`d`](Self::d).
+    /// Never, as [`d`](Self::d).
     pub fn dual_d<D: Succ + InDim<N>>(
         &self,
-    ) -> Result<Operator<Form<D, Dual>, Form<D::Next, Dual>>, DecError>
+    ) -> Result<Operator<Form<D, Dual>, Form<D::Next, Dual>>, Infallible>
     where
         D::Next: InDim<N>,
     {
-        Ok(self.typed(self.dual_d_matrix(D::K)?))
+        Ok(self.typed(self.dual_d_matrix(D::K)))
     }
 
     /// The Hodge star ⋆ₖ = diag(|⋆σ|/|σ|): primal k-forms → dual (n−k)-forms.
@@ -478,12 +537,12 @@ impl<G: Geometry, N: Dimension> Calculus<G, N> {
     /// The gradient d₀ (a primal 1-form: differences along edges).
     ///
     /// # Errors
-    /// As [`d`](Self::d).
+    /// Never, as [`d`](Self::d) (the error type stays [`DecError`] for compatibility).
     pub fn gradient(&self) -> Result<Operator<Form<D0, Primal>, Form<D1, Primal>>, DecError>
     where
         D1: InDim<N>,
     {
-        self.d::<D0>()
+        Ok(self.typed(self.d_shared(0)))
     }
 
     /// The divergence −δ₁ = −⋆₀⁻¹ d₀ᵀ ⋆₁ (so that div ∘ grad = −Δ₀ is the Laplace–Beltrami
@@ -648,7 +707,3 @@ impl<G: Geometry, N: Dimension> Calculus<G, N> {
 
 /// n − 0 = n: the degree of the dual forms the mass matrix and the bare Laplacian produce.
 pub type N0Complement<N> = <D0 as InDim<N>>::Complement;
-
-fn poisoned<T>(_: T) -> DecError {
-    DecError::LinearAlgebra("operator cache lock poisoned".into())
-}

@@ -98,6 +98,14 @@ pub enum DecError {
     /// A matrix operation failed inside the linear algebra library.
     #[error("linear algebra failure: {0}")]
     LinearAlgebra(String),
+    /// A name that cannot be given to a registered operator.
+    #[error("cannot register an operator named {name:?}: {reason}")]
+    OperatorName {
+        /// The name.
+        name: String,
+        /// Why not.
+        reason: &'static str,
+    },
     /// A value that must be finite is not.
     #[error("{what} is not finite at index {index}")]
     NonFinite {
@@ -163,4 +171,10 @@ pub enum DecError {
         /// What it must be.
         reason: &'static str,
     },
+}
+
+impl From<std::convert::Infallible> for DecError {
+    fn from(never: std::convert::Infallible) -> Self {
+        match never {}
+    }
 }

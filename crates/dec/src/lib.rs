@@ -120,7 +120,10 @@ pub use geometry::{Geometry, Intrinsic, LocalSimplex, local_simplex};
 pub use hot::{Hot, HotOptions, HotReport};
 pub use intrinsic::{IntrinsicLaplacian, IntrinsicTriangulation, intrinsic_delaunay_laplacian};
 pub use matrix::Matrix;
-pub use named::{CellIndex, FORM_OPERATOR_NAMES, NamedOperator, OPERATOR_NAMES};
+pub use named::{
+    BUILTINS, Builtin, CellIndex, FORM_BUILTINS, FORM_OPERATOR_NAMES, FormBuiltin, NamedOperator,
+    OPERATOR_NAMES, OperatorBuilder,
+};
 pub use operator::{Operator, Space};
 pub use wedge::WedgeDegree;
 pub use weighted::{Weighted, weighted_circumcenter, weighted_reference};

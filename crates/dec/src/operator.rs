@@ -111,6 +111,11 @@ impl<A: Space, B: Space> Operator<A, B> {
         &self.matrix
     }
 
+    /// The shared handle to the matrix (the calculus caches it).
+    pub(crate) fn shared_matrix(&self) -> Arc<Matrix> {
+        self.matrix.clone()
+    }
+
     /// The matrix as a faer sparse matrix (a diagonal is expanded).
     ///
     /// # Errors

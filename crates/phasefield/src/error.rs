@@ -143,3 +143,9 @@ pub(crate) fn positive(name: &'static str, value: f64) -> Result<(), PhaseFieldE
         Err(PhaseFieldError::NonPositive { name, value })
     }
 }
+
+impl From<std::convert::Infallible> for PhaseFieldError {
+    fn from(never: std::convert::Infallible) -> Self {
+        match never {}
+    }
+}

@@ -48,11 +48,11 @@
 
 use crate::TopologyError;
 use faer::sparse::SparseColMat;
-use std::sync::Arc;
 use stokes_complex::CellComplex;
 use stokes_dec::solve::{DirichletSystem, Ordering};
 use stokes_dec::{
-    Calculus, D0, D1, D2, DecError, Dimension, Form, Geometry, InDim, Matrix, Primal,
+    Calculus, D0, D1, D2, DecError, Dimension, Form, Geometry, InDim, Matrix, Operator, Primal,
+    Space,
 };
 
 /// `y = Aᵀ x` for a stored matrix (no transposed copy).
@@ -123,13 +123,12 @@ fn laplacian_from_edges<C: CellComplex + ?Sized>(
     Ok(SparseColMat::new(sym, vals))
 }
 
-/// The diagonal of a named diagonal operator (a Hodge star).
-fn diagonal_of<G: Geometry, N: Dimension>(
-    calc: &Calculus<G, N>,
+/// The diagonal of a diagonal operator (a Hodge star) called `name` in messages.
+fn diagonal_of<A: Space, B: Space>(
+    op: &Operator<A, B>,
     name: &str,
 ) -> Result<Vec<f64>, TopologyError> {
-    let op = calc.operator_by_name(name)?;
-    op.matrix
+    op.matrix()
         .diagonal()
         .map(<[f64]>::to_vec)
         .ok_or_else(|| TopologyError::Hodge {
@@ -153,7 +152,7 @@ const ND_THRESHOLD: usize = 50_000;
 /// then `O(nnz(L_factor))` per form.
 pub struct ExactSolver<'c, G: Geometry, N: Dimension> {
     calc: &'c Calculus<G, N>,
-    d0: Arc<Matrix>,
+    d0: Operator<Form<D0, Primal>, Form<D1, Primal>>,
     star1: Vec<f64>,
     system: DirichletSystem,
     pins: Vec<usize>,
@@ -177,9 +176,9 @@ where
     /// ⋆₀ ([`DecError::Unsupported`]) or a ⋆₀ that is not finite ([`DecError::NonFinite`]
     /// naming the vertex).
     pub fn new(calc: &'c Calculus<G, N>) -> Result<Self, TopologyError> {
-        let d0 = calc.operator_by_name("d0")?.matrix;
-        let star1 = diagonal_of(calc, "star1")?;
-        let l = laplacian_from_edges(calc.geometry(), &d0, &star1)?;
+        let Ok(d0) = calc.d::<D0>();
+        let star1 = diagonal_of(&calc.star::<D1>()?, "star1")?;
+        let l = laplacian_from_edges(calc.geometry(), d0.matrix(), &star1)?;
         let comps = calc.geometry().connected_components();
         let mut pins = vec![usize::MAX; comps.count];
         for (v, &c) in comps.vertex_component.iter().enumerate() {
@@ -200,7 +199,7 @@ where
         // (a component without area, such as a lone edge, or one whose signed circumcentric
         // ⋆₀ sums to ≤ 0); those components are reported, and a ⋆₀ that is missing or not
         // finite is an error rather than replaced
-        let star0 = diagonal_of(calc, "star0")?;
+        let star0 = diagonal_of(&calc.star::<D0>()?, "star0")?;
         if let Some(v) = star0.iter().position(|x| !x.is_finite()) {
             return Err(DecError::NonFinite {
                 what: "⋆₀ (the weights of the potential's mean)",
@@ -266,7 +265,7 @@ where
     pub fn potential(&self, omega: &Form<D1, Primal>) -> Result<Form<D0, Primal>, TopologyError> {
         // ⋆₁ω through the typed operator: this checks that ω belongs to the calculus
         let s1 = self.calc.star::<D1>()?.apply(omega)?;
-        let rhs = apply_transpose(&self.d0, s1.values());
+        let rhs = apply_transpose(self.d0.matrix(), s1.values());
         let zeros = vec![0.0; self.pins.len()];
         let mut eta = self.system.solve(&rhs, &zeros)?;
         let mut num = vec![0.0; self.n_components];
@@ -289,7 +288,7 @@ where
     /// # Errors
     /// [`DecError::WrongComplex`] for a form of another calculus.
     pub fn gradient(&self, eta: &Form<D0, Primal>) -> Result<Form<D1, Primal>, TopologyError> {
-        Ok(self.calc.d::<D0>()?.apply(eta)?)
+        Ok(self.d0.apply(eta)?)
     }
 
     /// ω − dη: the ⋆₁-orthogonal projection of ω onto the coclosed forms
@@ -315,7 +314,7 @@ where
     pub fn coclosed_residual(&self, omega: &[f64]) -> Result<f64, TopologyError> {
         check_len("1-form", self.star1.len(), omega.len())?;
         let s: Vec<f64> = omega.iter().zip(&self.star1).map(|(a, b)| a * b).collect();
-        let r = max_abs(&apply_transpose(&self.d0, &s));
+        let r = max_abs(&apply_transpose(self.d0.matrix(), &s));
         let scale = max_abs(&self.star1) * max_abs(omega);
         Ok(if scale > 0.0 { r / scale } else { 0.0 })
     }
@@ -466,7 +465,7 @@ fn closed_orientable_components<C: CellComplex + ?Sized>(
 /// factorisation of ⋆₂d₁⋆₁⁻¹d₁ᵀ⋆₂ (plus d₂ᵀ⋆₃d₂ on 3-complexes), reused for every form.
 pub struct CoexactSolver<'c, G: Geometry, N: Dimension> {
     calc: &'c Calculus<G, N>,
-    d1: Arc<Matrix>,
+    d1: Operator<Form<D1, Primal>, Form<D2, Primal>>,
     star1_inv: Vec<f64>,
     star2: Vec<f64>,
     system: DirichletSystem,
@@ -488,11 +487,14 @@ where
     /// (cavities).
     pub fn new(calc: &'c Calculus<G, N>) -> Result<Self, TopologyError> {
         let n = N::N;
-        let d1 = calc.operator_by_name("d1")?.matrix;
-        let star1_inv = diagonal_of(calc, "star1-inv")?;
-        let star2 = diagonal_of(calc, "star2")?;
+        let Ok(d1) = calc.d::<D1>();
+        let star1_inv = diagonal_of(&calc.star_inv::<D1>()?, "star1-inv")?;
+        let star2 = diagonal_of(&calc.star::<D2>()?, "star2")?;
         // B = ⋆₁^{-1/2}-free form: K = (d₁ᵀ⋆₂)ᵀ ⋆₁⁻¹ (d₁ᵀ⋆₂)
-        let d1t_s2 = d1.transpose()?.compose(&Matrix::Diagonal(star2.clone()))?;
+        let d1t_s2 = d1
+            .matrix()
+            .transpose()?
+            .compose(&Matrix::Diagonal(star2.clone()))?;
         let mut k = d1t_s2
             .transpose()?
             .compose(&Matrix::Diagonal(star1_inv.clone()))?
@@ -510,8 +512,18 @@ where
                 .collect();
             (kernels, pins)
         } else {
+            // the dimension is a run-time branch here, and the typed d₂ and ⋆₃ need D3 ∈ N
+            // at compile time: the same matrices by degree number
             let d2 = calc.operator_by_name("d2")?.matrix;
-            let star3 = diagonal_of(calc, "star3")?;
+            let star3 = calc.operator_by_name("star3")?.matrix;
+            let star3 =
+                star3
+                    .diagonal()
+                    .map(<[f64]>::to_vec)
+                    .ok_or_else(|| TopologyError::Hodge {
+                        what: "Hodge decomposition",
+                        reason: "star3 is not diagonal".into(),
+                    })?;
             let t = d2
                 .transpose()?
                 .compose(&Matrix::Diagonal(star3))?
@@ -553,7 +565,7 @@ where
     /// # Errors
     /// [`DecError::WrongComplex`] for a form of another calculus; a non-finite solution.
     pub fn copotential(&self, omega: &Form<D1, Primal>) -> Result<Form<D2, Primal>, TopologyError> {
-        let dw = self.calc.d::<D1>()?.apply(omega)?;
+        let dw = self.d1.apply(omega)?;
         let rhs: Vec<f64> = dw
             .values()
             .iter()
@@ -589,7 +601,7 @@ where
     ) -> Result<Form<D1, Primal>, TopologyError> {
         // the typed star checks ownership
         let s2 = self.calc.star::<D2>()?.apply(big)?;
-        let t = apply_transpose(&self.d1, s2.values());
+        let t = apply_transpose(self.d1.matrix(), s2.values());
         let v = t.iter().zip(&self.star1_inv).map(|(a, b)| a * b).collect();
         Ok(self.calc.form(v)?)
     }
@@ -744,9 +756,9 @@ mod tests {
         D0: InDim<N>,
         D1: InDim<N>,
     {
-        let d0 = calc.operator_by_name("d0").unwrap().matrix;
-        let star1 = diagonal_of(calc, "star1").unwrap();
-        let fast = dense(&laplacian_from_edges(calc.geometry(), &d0, &star1).unwrap());
+        let Ok(d0) = calc.d::<D0>();
+        let star1 = diagonal_of(&calc.star::<D1>().unwrap(), "star1").unwrap();
+        let fast = dense(&laplacian_from_edges(calc.geometry(), d0.matrix(), &star1).unwrap());
         let slow = calc.laplacian().unwrap().matrix().to_dense();
         assert_eq!(fast.len(), slow.len());
         for (a, b) in fast.iter().zip(&slow) {
@@ -780,7 +792,7 @@ mod tests {
         let calc = Calculus::<_, Dim2>::with_dual(&torus, stokes_dec::Barycentric).unwrap();
         let exact = ExactSolver::new(&calc).unwrap();
         assert!(exact.plain_mean_components().is_empty());
-        let star0 = diagonal_of(&calc, "star0").unwrap();
+        let star0 = diagonal_of(&calc.star::<D0>().unwrap(), "star0").unwrap();
         let eta = exact.potential(&calc.form(omega.clone()).unwrap()).unwrap();
         let weighted: f64 = eta.values().iter().zip(&star0).map(|(a, b)| a * b).sum();
         let plain: f64 = eta.values().iter().sum();
