@@ -7,7 +7,11 @@ use thiserror::Error;
 /// Every variant names the offending element (0-based, in input order) so that a user can
 /// find it in their file.
 #[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
 pub enum ComplexError {
+    /// A wrong length, a non-finite value or an index out of range.
+    #[error(transparent)]
+    Input(#[from] crate::InputError),
     /// The input has no cells at all.
     #[error("empty complex: no cells")]
     Empty,

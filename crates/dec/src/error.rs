@@ -5,7 +5,11 @@ use thiserror::Error;
 
 /// What can go wrong building or applying DEC operators and solving with them.
 #[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
 pub enum DecError {
+    /// A wrong length, a non-finite value or an index out of range.
+    #[error(transparent)]
+    Input(#[from] stokes_complex::InputError),
     /// The complex itself is invalid.
     #[error(transparent)]
     Complex(#[from] ComplexError),

@@ -7,7 +7,11 @@ use stokes_topology::TopologyError;
 /// Errors of Ricci flow, transport, holonomy and direction-field computations. Each variant
 /// names the offending element (vertex, edge, face) and the numbers involved.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum FieldsError {
+    /// A wrong length, a non-finite value or an index out of range.
+    #[error(transparent)]
+    Input(#[from] stokes_complex::InputError),
     /// The input complex is malformed or unsuitable.
     #[error(transparent)]
     Complex(#[from] ComplexError),

@@ -6,7 +6,11 @@ use thiserror::Error;
 
 /// What can go wrong setting up or running an Ambrosio–Tortorelli problem.
 #[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
 pub enum PhaseFieldError {
+    /// A wrong length, a non-finite value or an index out of range.
+    #[error(transparent)]
+    Input(#[from] stokes_complex::InputError),
     /// An operator of the calculus could not be built, or a factorisation failed.
     #[error(transparent)]
     Dec(#[from] DecError),

@@ -89,6 +89,9 @@ use stokes_complex::{CellComplex, ComplexError};
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum TopologyError {
+    /// A wrong length, a non-finite value or an index out of range.
+    #[error(transparent)]
+    Input(#[from] stokes_complex::InputError),
     /// An entry of the reduced boundary matrix left the 64-bit range during elimination.
     #[error("integer overflow in the Smith normal form of the boundary operator ∂{degree}")]
     Overflow {

@@ -1,6 +1,7 @@
 //! Colour maps: scalars to RGB in [0, 1]³, palettes for curves, and RGB to bytes.
 
 use crate::VizError;
+use stokes_complex::input::check_len;
 use stokes_complex::io::MeshData;
 
 /// A perceptually ordered colour map for scalar fields, close to matplotlib's viridis: dark
@@ -37,15 +38,9 @@ pub fn viridis(t: f64) -> [f64; 3] {
 /// of range is grey.
 ///
 /// # Errors
-/// [`VizError::LengthMismatch`] unless `phi` has one value per vertex.
+/// [`VizError::Input`] (a length mismatch) unless `phi` has one value per vertex.
 pub fn vertex_function_colors(mesh: &MeshData, phi: &[f64]) -> Result<Vec<[f64; 3]>, VizError> {
-    if phi.len() != mesh.positions.len() {
-        return Err(VizError::LengthMismatch {
-            what: "vertex values",
-            expected: mesh.positions.len(),
-            got: phi.len(),
-        });
-    }
+    check_len("vertex values", mesh.positions.len(), phi.len())?;
     let (lo, span) = finite_range(phi);
     Ok(mesh
         .faces

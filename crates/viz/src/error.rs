@@ -4,6 +4,9 @@
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum VizError {
+    /// A wrong length, a non-finite value or an index out of range.
+    #[error(transparent)]
+    Input(#[from] stokes_complex::InputError),
     /// A picture of zero width or height, or of more than [`MAX_PIXELS`](crate::MAX_PIXELS)
     /// pixels.
     #[error("a picture of {width} × {height} pixels (each side must be at least 1, the whole at most {max} pixels)", max = crate::MAX_PIXELS)]
@@ -12,16 +15,6 @@ pub enum VizError {
         width: usize,
         /// The height asked for.
         height: usize,
-    },
-    /// A per-vertex or per-face array of the wrong length.
-    #[error("{what}: {got} values for {expected} elements")]
-    LengthMismatch {
-        /// What the array holds ("vertex values", "face colours").
-        what: &'static str,
-        /// The number of elements (vertices or faces).
-        expected: usize,
-        /// The number of values given.
-        got: usize,
     },
     /// A plot's data is unusable.
     #[error(transparent)]

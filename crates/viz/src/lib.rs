@@ -57,6 +57,7 @@ pub use render::{Mark, Style, loop_marks, polyline_marks, render, render_marked}
 pub use stokes_complex::Image;
 
 use stokes_complex::Embedding;
+use stokes_complex::input::check_len;
 use stokes_complex::io::MeshData;
 
 /// The largest picture [`render`] draws, in pixels (2²⁶, e.g. 8192 × 8192).
@@ -67,7 +68,7 @@ pub const MAX_PIXELS: usize = 1 << 26;
 /// the [`viridis`] colour of its vertex mean, the range of the values mapped to [0, 1].
 ///
 /// # Errors
-/// [`VizError::LengthMismatch`] unless there is one value per vertex;
+/// [`VizError::Input`] (a length mismatch) unless there is one value per vertex;
 /// [`VizError::PictureSize`] for an empty or oversized `style`.
 pub fn draw_vertex_field<C: Embedding>(
     complex: &C,
@@ -83,7 +84,7 @@ pub fn draw_vertex_field<C: Embedding>(
 /// [`viridis`] colour of its value, the range of the values mapped to [0, 1].
 ///
 /// # Errors
-/// [`VizError::LengthMismatch`] unless there is one value per 2-cell;
+/// [`VizError::Input`] (a length mismatch) unless there is one value per 2-cell;
 /// [`VizError::PictureSize`] for an empty or oversized `style`.
 pub fn draw_face_field<C: Embedding>(
     complex: &C,
@@ -91,13 +92,7 @@ pub fn draw_face_field<C: Embedding>(
     style: &Style,
 ) -> Result<Image, VizError> {
     let mesh = MeshData::from_surface(complex);
-    if values.len() != mesh.faces.len() {
-        return Err(VizError::LengthMismatch {
-            what: "face values",
-            expected: mesh.faces.len(),
-            got: values.len(),
-        });
-    }
+    check_len("face values", mesh.faces.len(), values.len())?;
     let (lo, span) = colour::finite_range(values);
     let colours: Vec<[f64; 3]> = values.iter().map(|&v| viridis((v - lo) / span)).collect();
     render(&mesh, Some(&colours), style)

@@ -1,7 +1,7 @@
 //! The renderer, the colour maps and the plots against values computed by hand.
 
 use stokes_complex::io::MeshData;
-use stokes_complex::{FaceList, Image, generators};
+use stokes_complex::{FaceList, Image, InputError, generators};
 use stokes_viz::{
     Mark, Plot, Scale, Series, Style, VizError, draw_face_field, draw_vertex_field, render,
     render_marked, vertex_function_colors, viridis,
@@ -115,19 +115,19 @@ fn bad_sizes_are_typed_errors() {
     let sphere = generators::icosphere(1).unwrap();
     assert!(matches!(
         draw_vertex_field(&sphere, &[1.0, 2.0], &plain(10, 10)),
-        Err(VizError::LengthMismatch {
+        Err(VizError::Input(InputError::LengthMismatch {
             what: "vertex values",
             got: 2,
             ..
-        })
+        }))
     ));
     assert!(matches!(
         draw_face_field(&sphere, &[1.0], &plain(10, 10)),
-        Err(VizError::LengthMismatch {
+        Err(VizError::Input(InputError::LengthMismatch {
             what: "face values",
             got: 1,
             ..
-        })
+        }))
     ));
     // a face index out of range draws a blank picture, it does not panic
     let bad = MeshData::new(vec![[0.0; 3]; 3], FaceList::from_triangles(&[[0, 1, 7]]));

@@ -64,6 +64,7 @@ pub use vol::GrayVolume;
 
 /// What went wrong reading or writing a file.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum IoError {
     /// The operating system refused to read or write a file. `path` is empty when the error
     /// came from a writer given a bare [`Write`] rather than a path.
