@@ -38,10 +38,12 @@
 //! ```
 
 #![warn(missing_docs)]
+#![cfg_attr(docsrs, feature(doc_cfg))]
 
 mod cell_complex;
 mod cubical;
 #[cfg(feature = "delaunay")]
+#[cfg_attr(docsrs, doc(cfg(feature = "delaunay")))]
 pub mod delaunay;
 mod digital;
 mod error;

@@ -390,6 +390,7 @@ mod files {
 }
 
 #[cfg(feature = "image")]
+#[cfg_attr(docsrs, doc(cfg(feature = "image")))]
 pub use files::{
     MAX_IMAGE_SAMPLES, decode_image, encode_image, read_image, read_png_slices, write_image,
 };

@@ -191,9 +191,8 @@ fn intrinsic_geometry(l: [f64; 3]) -> Result<TriangleGeometry, IntrinsicFailure>
 /// angles) are kept.
 ///
 /// Runs in `O(#triangles + n_vertices)` time; apart from the output it allocates two arrays
-/// of one entry per vertex. About 60 ms for a 1M-triangle torus on one core of a loaded
-/// two-core VM, where a third of that is first-touch page faults of the 56 MB output (see
-/// `benches/cotan.rs`).
+/// of one entry per vertex. Measured times: `docs/performance.md`
+/// (section "Cotangent assembly", printed by `cargo bench -p stokes-dec --bench cotan`).
 ///
 /// # Errors
 /// * [`DecError::LengthMismatch`] if `positions.len() != n_vertices`.

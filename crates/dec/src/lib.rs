@@ -87,6 +87,7 @@
 //! See [`Calculus`] for the signs of the dual derivative, the dual Hodge star and δ.
 
 #![warn(missing_docs)]
+#![cfg_attr(docsrs, feature(doc_cfg))]
 mod calculus;
 pub mod cotan;
 mod degree;

@@ -281,6 +281,7 @@ impl Matrix {
 
     /// The matrix as an `sprs` CSC matrix (feature `sprs`).
     #[cfg(feature = "sprs")]
+    #[cfg_attr(docsrs, doc(cfg(feature = "sprs")))]
     pub fn to_sprs(&self) -> Result<sprs::CsMat<f64>, DecError> {
         let s = self.to_sparse()?;
         let (cp, ri) = (
