@@ -55,6 +55,7 @@ pub mod input;
 pub mod io;
 mod manifold;
 mod polygonal;
+pub mod random;
 pub mod raster;
 pub mod repair;
 mod simplicial;

@@ -37,25 +37,13 @@ fn torus(nu: usize, nv: usize) -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
     (positions, triangles)
 }
 
-/// A small deterministic generator (SplitMix64) for the shuffled variants.
-struct SplitMix(u64);
-impl SplitMix {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-}
+/// The workspace's deterministic generator (SplitMix64) for the shuffled variants.
+use stokes_complex::random::SplitMix64 as SplitMix;
 
 /// The same mesh with each triangle's corners rotated by a random amount (same orientation,
 /// same locality, but the entries reach their buckets in an irregular order).
 fn rotate_corners(triangles: &[[u32; 3]], seed: u64) -> Vec<[u32; 3]> {
-    let mut rng = SplitMix(seed);
+    let mut rng = SplitMix::new(seed);
     triangles
         .iter()
         .map(|&[a, b, c]| match rng.below(3) {
@@ -73,7 +61,7 @@ fn shuffle_vertices(
     seed: u64,
 ) -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
     let n = positions.len();
-    let mut rng = SplitMix(seed);
+    let mut rng = SplitMix::new(seed);
     let mut perm: Vec<u32> = (0..n as u32).collect();
     for i in (1..n).rev() {
         perm.swap(i, rng.below(i + 1));

@@ -791,27 +791,18 @@ mod tests {
         );
     }
 
-    /// SplitMix64, for the randomised meshes (proptest supplies the seed).
-    struct Rng(u64);
+    /// The workspace's SplitMix64, for the randomised meshes (proptest supplies the seed).
+    struct Rng(stokes_complex::random::SplitMix64);
     impl Rng {
-        fn next(&mut self) -> u64 {
-            self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-            let mut z = self.0;
-            z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-            z ^ (z >> 31)
-        }
         fn below(&mut self, n: usize) -> usize {
-            (self.next() % n as u64) as usize
+            self.0.below(n)
         }
         /// Uniform in [−1, 1).
         fn sym(&mut self) -> f64 {
-            (self.next() >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+            self.0.next_f64()
         }
         fn shuffle<T>(&mut self, x: &mut [T]) {
-            for i in (1..x.len()).rev() {
-                x.swap(i, self.below(i + 1));
-            }
+            self.0.shuffle(x);
         }
     }
 
@@ -824,7 +815,7 @@ mod tests {
         extra: usize,
         seed: u64,
     ) -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
-        let mut rng = Rng(seed);
+        let mut rng = Rng(stokes_complex::random::SplitMix64::new(seed));
         let n = nx * ny + extra;
         let mut label: Vec<u32> = (0..n as u32).collect();
         rng.shuffle(&mut label);
@@ -864,7 +855,7 @@ mod tests {
     /// Random triangles on a few random points: non-manifold edges, repeated triangles,
     /// isolated vertices and all.
     fn random_soup(n: usize, n_tris: usize, seed: u64) -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
-        let mut rng = Rng(seed);
+        let mut rng = Rng(stokes_complex::random::SplitMix64::new(seed));
         let p = (0..n).map(|_| [rng.sym(), rng.sym(), rng.sym()]).collect();
         let tris = (0..n_tris)
             .map(|_| {

@@ -422,15 +422,8 @@ fn inverse_power(
     let mut solver = SpdSolver::new(&s)?;
     let mass: Vec<f64> = conn.face_areas().iter().flat_map(|&a| [a, a]).collect();
     // deterministic start (a simple LCG), far from any particular eigenvector
-    let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
-    let mut u: Vec<f64> = (0..2 * nf)
-        .map(|_| {
-            state = state
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            ((state >> 11) as f64 / (1u64 << 53) as f64) - 0.5
-        })
-        .collect();
+    let mut rng = stokes_complex::random::Lcg64::new(0x9E37_79B9_7F4A_7C15);
+    let mut u: Vec<f64> = (0..2 * nf).map(|_| rng.uniform() - 0.5).collect();
     let m_norm = |u: &[f64]| -> f64 {
         u.iter()
             .zip(&mass)

@@ -3,38 +3,9 @@
 
 use stokes_complex::Image;
 
-/// A small seeded pseudo-random generator (SplitMix64), so that noisy images are the same on
-/// every machine.
-#[derive(Clone, Debug)]
-pub struct Rng(u64);
-
-impl Rng {
-    /// A generator from a seed.
-    pub fn new(seed: u64) -> Self {
-        Rng(seed)
-    }
-
-    /// The next 64 random bits.
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in [0, 1).
-    pub fn uniform(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    /// Standard normal (Box–Muller).
-    pub fn normal(&mut self) -> f64 {
-        let u1 = 1.0 - self.uniform(); // (0, 1]
-        let u2 = self.uniform();
-        (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
-    }
-}
+/// A small seeded pseudo-random generator (SplitMix64, the workspace's one:
+/// `stokes_complex::random::SplitMix64`), so that noisy images are the same on every machine.
+pub type Rng = stokes_complex::random::SplitMix64;
 
 /// The label (0 = background, 1.. = shapes) of the piecewise-constant scene at pixel
 /// `(x, y)` of a `w × h` image: a rectangle, a disk, a triangle and a small square, laid out

@@ -21,43 +21,8 @@ use crate::hodge::{ExactSolver, HodgeSolver, closed_residual, inner_w};
 use stokes_complex::{CellComplex, SurfaceMesh};
 use stokes_dec::{Calculus, D0, D1, D2, Dim2, Dimension, Form, Geometry, InDim, Primal};
 
-/// The SplitMix64 generator (Steele, Lea and Flood 2014): a 64-bit counter advanced by the
-/// golden-ratio increment 0x9E3779B97F4A7C15, then mixed by two xor-shift-multiply rounds.
-/// Small, fast and deterministic; not cryptographic.
-///
-/// ```
-/// use stokes_topology::harmonic::SplitMix64;
-/// let mut a = SplitMix64::new(7);
-/// let mut b = SplitMix64::new(7);
-/// assert_eq!(a.next_u64(), b.next_u64());
-/// let x = a.next_f64();
-/// assert!((-1.0..1.0).contains(&x));
-/// ```
-#[derive(Clone, Debug)]
-pub struct SplitMix64 {
-    state: u64,
-}
-
-impl SplitMix64 {
-    /// The generator seeded with `seed`.
-    pub fn new(seed: u64) -> Self {
-        SplitMix64 { state: seed }
-    }
-
-    /// The next 64 random bits.
-    pub fn next_u64(&mut self) -> u64 {
-        self.state = self.state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// A uniform value in [−1, 1) (53 random bits).
-    pub fn next_f64(&mut self) -> f64 {
-        ((self.next_u64() >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    }
-}
+/// The workspace's SplitMix64 generator (re-exported from `stokes_complex::random`).
+pub use stokes_complex::random::SplitMix64;
 
 /// The relative threshold of [`harmonic_representatives`]' closedness check: a form with
 /// ‖d₁ω‖∞ > 10⁻⁹ ‖ω‖∞ is not treated as closed.

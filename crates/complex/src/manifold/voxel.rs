@@ -424,11 +424,8 @@ mod tests {
         ) {
             let size = [size.0, size.1, size.2];
             // a small linear congruential stream: voxel i set with probability `density`
-            let mut state = seed | 1;
-            let vol = BinaryVolume::from_fn(size, |_, _, _| {
-                state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-                ((state >> 11) as f64 / (1u64 << 53) as f64) < density
-            })
+            let mut rng = crate::random::Lcg64::new(seed | 1);
+            let vol = BinaryVolume::from_fn(size, |_, _, _| rng.uniform() < density)
             .unwrap();
             prop_assert_eq!(fast(&vol), oracle(&vol));
         }

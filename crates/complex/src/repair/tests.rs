@@ -555,15 +555,11 @@ fn bad_input_is_refused() {
     ));
 }
 
-/// A small deterministic generator (64-bit LCG, Knuth's MMIX constants).
-struct Lcg(u64);
+/// The workspace's 64-bit LCG (Knuth's MMIX constants), its top 31 bits modulo `n`.
+struct Lcg(crate::random::Lcg64);
 impl Lcg {
     fn below(&mut self, n: usize) -> usize {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((self.0 >> 33) as usize) % n
+        ((self.0.next_u64() >> 33) as usize) % n
     }
 }
 
@@ -588,7 +584,7 @@ fn dirty_scan(n_major: usize, n_minor: usize, seed: u64) -> (MeshData, Damage) {
     let torus = generators::torus(3.0, 1.0, n_major, n_minor).unwrap();
     let clean = MeshData::from_surface(&torus);
     let n = n_minor;
-    let mut rng = Lcg(seed);
+    let mut rng = Lcg(crate::random::Lcg64::new(seed));
     let mut positions = clean.positions.clone();
     let mut faces: Vec<Vec<u32>> = clean.faces.iter().map(<[u32]>::to_vec).collect();
     let mut remove = vec![false; faces.len()];
