@@ -242,8 +242,7 @@ pub fn slicing_form_edges(
     Ok(w)
 }
 
-/// Solves the dense system `A X = B` (A n×n, B n×k) by Gaussian elimination with partial
-/// pivoting.
+/// Solves the dense system `A X = B` (A n×n, B n×k) by faer's LU with partial pivoting.
 ///
 /// # Errors
 /// [`TopologyError::SingularMatrix`] when a pivot is below 10⁻¹² of the largest entry of A.
@@ -252,44 +251,11 @@ pub(crate) fn dense_solve(
     a: &[Vec<f64>],
     b: &[Vec<f64>],
 ) -> Result<Vec<Vec<f64>>, TopologyError> {
-    let n = a.len();
-    let k = b.first().map_or(0, Vec::len);
     let scale = a.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
-    let mut m: Vec<Vec<f64>> = a
-        .iter()
-        .zip(b)
-        .map(|(r, s)| r.iter().chain(s).copied().collect())
-        .collect();
-    for c in 0..n {
-        let (p, best) = (c..n)
-            .map(|r| (r, m[r][c].abs()))
-            .fold((c, -1.0), |acc, x| if x.1 > acc.1 { x } else { acc });
-        if !(best > 1e-12 * scale) || !best.is_finite() {
-            return Err(TopologyError::SingularMatrix {
-                what,
-                n,
-                pivot: c,
-                value: best.max(0.0),
-            });
-        }
-        m.swap(c, p);
-        for r in 0..n {
-            if r != c {
-                let f = m[r][c] / m[c][c];
-                if f != 0.0 {
-                    for j in c..n + k {
-                        m[r][j] -= f * m[c][j];
-                    }
-                }
-            }
-        }
-    }
-    Ok((0..n)
-        .map(|r| (0..k).map(|j| m[r][n + j] / m[r][r]).collect())
-        .collect())
+    crate::dense::lu_solve(what, a, b, 1e-12 * scale)
 }
 
-/// The inverse of a small dense matrix.
+/// The inverse of a small dense matrix, as [`dense_solve`] with the identity.
 ///
 /// # Errors
 /// As [`dense_solve`].
@@ -297,11 +263,8 @@ pub(crate) fn dense_inverse(
     what: &'static str,
     a: &[Vec<f64>],
 ) -> Result<Vec<Vec<f64>>, TopologyError> {
-    let n = a.len();
-    let id: Vec<Vec<f64>> = (0..n)
-        .map(|i| (0..n).map(|j| if i == j { 1.0 } else { 0.0 }).collect())
-        .collect();
-    dense_solve(what, a, &id)
+    let scale = a.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
+    crate::dense::lu_inverse(what, a, 1e-12 * scale)
 }
 
 /// The dual basis ω̃ⱼ = Σₖ ωₖ (P⁻¹)ₖⱼ of 1-forms ωₖ (per-edge values) with period matrix

@@ -50,6 +50,7 @@
 #![warn(missing_docs)]
 
 mod chain_complex;
+mod dense;
 pub mod chains;
 pub mod cohomology;
 pub mod cup;

@@ -348,7 +348,7 @@ impl RealCohomology {
         // entries of P̃ are cosines |⟨hⱼ, γᵢ⟩| / ‖γᵢ‖ ≤ 1, so an absolute pivot threshold is
         // scale-free: a pivot ≤ 10⁻⁹ means a combination of the cycles is a boundary (or
         // torsion) up to round-off.
-        let q = invert(p, SINGULAR_PIVOT, "pairing ⟨hⱼ, γᵢ⟩")?;
+        let q = crate::dense::lu_inverse("pairing ⟨hⱼ, γᵢ⟩", &p, SINGULAR_PIVOT)?;
         // ωⱼ = Σₗ (P⁻¹)ⱼₗ hₗ = Σₗ Q[j][l] hₗ / sⱼ
         Ok((0..b)
             .map(|j| {
@@ -600,51 +600,3 @@ fn orthonormalise(v: &mut [Vec<f64>]) {
     }
 }
 
-/// The inverse of a small dense matrix (rows) by Gauss–Jordan elimination with partial
-/// pivoting; [`TopologyError::SingularMatrix`] at the first pivot of absolute value ≤ `tiny`.
-fn invert(
-    mut a: Vec<Vec<f64>>,
-    tiny: f64,
-    what: &'static str,
-) -> Result<Vec<Vec<f64>>, TopologyError> {
-    let n = a.len();
-    let mut inv: Vec<Vec<f64>> = (0..n)
-        .map(|i| {
-            let mut r = vec![0.0; n];
-            r[i] = 1.0;
-            r
-        })
-        .collect();
-    for col in 0..n {
-        let (piv, val) = (col..n)
-            .map(|r| (r, a[r][col].abs()))
-            .fold((col, -1.0), |m, x| if x.1 > m.1 { x } else { m });
-        if !(val > tiny) {
-            return Err(TopologyError::SingularMatrix {
-                what,
-                n,
-                pivot: col,
-                value: val,
-            });
-        }
-        a.swap(col, piv);
-        inv.swap(col, piv);
-        let d = a[col][col];
-        for j in 0..n {
-            a[col][j] /= d;
-            inv[col][j] /= d;
-        }
-        for r in 0..n {
-            if r != col {
-                let f = a[r][col];
-                if f != 0.0 {
-                    for j in 0..n {
-                        a[r][j] -= f * a[col][j];
-                        inv[r][j] -= f * inv[col][j];
-                    }
-                }
-            }
-        }
-    }
-    Ok(inv)
-}
