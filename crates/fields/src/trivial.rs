@@ -543,32 +543,20 @@ fn least_norm(
     Ok(x)
 }
 
-/// Gaussian elimination with partial pivoting; `None` for a (numerically) singular matrix.
-fn solve_dense(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
+/// Solves `a x = b` by faer's LU with partial pivoting; `None` for a (numerically) singular
+/// matrix (a pivot at most 10⁻¹⁰ of the largest entry).
+fn solve_dense(a: Vec<Vec<f64>>, b: Vec<f64>) -> Option<Vec<f64>> {
+    use faer::linalg::solvers::Solve;
     let n = b.len();
     let scale = a
         .iter()
         .flat_map(|r| r.iter())
         .fold(0.0f64, |m, x| m.max(x.abs()));
-    for c in 0..n {
-        let p = (c..n).max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))?;
-        if !(a[p][c].abs() > 1e-10 * scale) {
-            return None;
-        }
-        a.swap(c, p);
-        b.swap(c, p);
-        for r in c + 1..n {
-            let f = a[r][c] / a[c][c];
-            for k in c..n {
-                a[r][k] -= f * a[c][k];
-            }
-            b[r] -= f * b[c];
-        }
+    let lu = faer::Mat::from_fn(n, n, |i, j| a[i][j]).partial_piv_lu();
+    let u = lu.U();
+    if (0..n).any(|c| !(u[(c, c)].abs() > 1e-10 * scale)) {
+        return None;
     }
-    let mut x = vec![0.0; n];
-    for c in (0..n).rev() {
-        let s: f64 = (c + 1..n).map(|k| a[c][k] * x[k]).sum();
-        x[c] = (b[c] - s) / a[c][c];
-    }
-    Some(x)
+    let x = lu.solve(faer::Mat::from_fn(n, 1, |i, _| b[i]));
+    Some((0..n).map(|i| x[(i, 0)]).collect())
 }
