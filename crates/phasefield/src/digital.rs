@@ -189,50 +189,22 @@ pub fn integral_invariant_normals(
         .collect())
 }
 
-/// The unit eigenvector of the smallest eigenvalue of a symmetric 3×3 matrix (cyclic
-/// Jacobi rotations to convergence).
+/// The unit eigenvector of the smallest eigenvalue of a symmetric 3×3 matrix (faer's
+/// self-adjoint eigensolver; the lower triangle is read); its sign is arbitrary. NaN where
+/// the eigensolver fails (a matrix with NaN entries), which the callers report as a
+/// non-finite normal.
 pub fn smallest_eigenvector(m: [[f64; 3]; 3]) -> [f64; 3] {
-    let mut a = m;
-    let mut v = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
-    for _ in 0..50 {
-        let off = a[0][1].abs() + a[0][2].abs() + a[1][2].abs();
-        let scale = a[0][0].abs() + a[1][1].abs() + a[2][2].abs();
-        if off <= 1e-15 * scale.max(1e-300) {
-            break;
+    let a = faer::Mat::from_fn(3, 3, |i, j| m[i][j]);
+    match a.self_adjoint_eigen(faer::Side::Lower) {
+        // eigenvalues ascending: column 0 belongs to the smallest
+        Ok(evd) => {
+            let u = evd.U();
+            let e = [u[(0, 0)], u[(1, 0)], u[(2, 0)]];
+            let n = (e[0] * e[0] + e[1] * e[1] + e[2] * e[2]).sqrt();
+            [e[0] / n, e[1] / n, e[2] / n]
         }
-        for (p, q) in [(0, 1), (0, 2), (1, 2)] {
-            if a[p][q].abs() < 1e-300 {
-                continue;
-            }
-            let theta = (a[q][q] - a[p][p]) / (2.0 * a[p][q]);
-            let t = theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt());
-            let t = if theta == 0.0 { 1.0 } else { t };
-            let c = 1.0 / (t * t + 1.0).sqrt();
-            let s = t * c;
-            // A ← Jᵀ A J with J the rotation in the (p, q) plane
-            for k in 0..3 {
-                let (akp, akq) = (a[k][p], a[k][q]);
-                a[k][p] = c * akp - s * akq;
-                a[k][q] = s * akp + c * akq;
-            }
-            for k in 0..3 {
-                let (apk, aqk) = (a[p][k], a[q][k]);
-                a[p][k] = c * apk - s * aqk;
-                a[q][k] = s * apk + c * aqk;
-            }
-            for row in v.iter_mut() {
-                let (vp, vq) = (row[p], row[q]);
-                row[p] = c * vp - s * vq;
-                row[q] = s * vp + c * vq;
-            }
-        }
+        Err(_) => [f64::NAN; 3],
     }
-    let k = (0..3)
-        .min_by(|&i, &j| a[i][i].total_cmp(&a[j][j]))
-        .unwrap_or(0);
-    let e = [v[0][k], v[1][k], v[2][k]];
-    let n = (e[0] * e[0] + e[1] * e[1] + e[2] * e[2]).sqrt();
-    [e[0] / n, e[1] / n, e[2] / n]
 }
 
 /// Feature delineation: the digital surface of `volume`, integral-invariant normals, AT on

@@ -34,7 +34,9 @@ pub(crate) fn lu_solve(
     }
     let bm = Mat::from_fn(n, k, |i, j| b[i][j]);
     let x = lu.solve(&bm);
-    Ok((0..n).map(|i| (0..k).map(|j| x[(i, j)]).collect()).collect())
+    Ok((0..n)
+        .map(|i| (0..k).map(|j| x[(i, j)]).collect())
+        .collect())
 }
 
 /// The inverse of `A` (n×n, as rows), as [`lu_solve`] with the identity.
@@ -60,7 +62,11 @@ mod tests {
     #[test]
     fn solves_a_permuted_system_and_names_the_singular_pivot() {
         // needs a row exchange: a zero in the top-left corner
-        let a = vec![vec![0.0, 2.0, 1.0], vec![1.0, 1.0, 0.0], vec![3.0, 0.0, 1.0]];
+        let a = vec![
+            vec![0.0, 2.0, 1.0],
+            vec![1.0, 1.0, 0.0],
+            vec![3.0, 0.0, 1.0],
+        ];
         let x_true = [1.0, -2.0, 0.5];
         let b: Vec<Vec<f64>> = a
             .iter()

@@ -223,7 +223,8 @@ impl PeriodMatrix {
         e
     }
 
-    /// The eigenvalues of the symmetric part of Im τ, ascending (all > 0 for a period matrix).
+    /// The eigenvalues of the symmetric part of Im τ, ascending (all > 0 for a period matrix;
+    /// NaN if the dense eigensolver does not converge).
     pub fn imaginary_eigenvalues(&self) -> Vec<f64> {
         let g = self.im.len();
         let sym: Vec<Vec<f64>> = (0..g)
@@ -237,41 +238,14 @@ impl PeriodMatrix {
     }
 }
 
-/// The eigenvalues of a small symmetric matrix by cyclic Jacobi rotations, ascending.
-fn symmetric_eigenvalues(mut a: Vec<Vec<f64>>) -> Vec<f64> {
+/// The eigenvalues of a small symmetric matrix (faer's self-adjoint eigensolver), ascending;
+/// NaN where the eigensolver does not converge (as for a matrix with NaN entries).
+fn symmetric_eigenvalues(a: Vec<Vec<f64>>) -> Vec<f64> {
     let n = a.len();
-    for _sweep in 0..100 {
-        let off: f64 = (0..n)
-            .flat_map(|i| (0..n).filter(move |&j| j != i).map(move |j| (i, j)))
-            .map(|(i, j)| a[i][j] * a[i][j])
-            .sum();
-        if off < 1e-30 {
-            break;
-        }
-        for p in 0..n {
-            for q in p + 1..n {
-                if a[p][q].abs() < 1e-300 {
-                    continue;
-                }
-                let theta = (a[q][q] - a[p][p]) / (2.0 * a[p][q]);
-                let t = theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt());
-                let t = if theta == 0.0 { 1.0 } else { t };
-                let c = 1.0 / (t * t + 1.0).sqrt();
-                let s = t * c;
-                for k in 0..n {
-                    let (akp, akq) = (a[k][p], a[k][q]);
-                    a[k][p] = c * akp - s * akq;
-                    a[k][q] = s * akp + c * akq;
-                }
-                for k in 0..n {
-                    let (apk, aqk) = (a[p][k], a[q][k]);
-                    a[p][k] = c * apk - s * aqk;
-                    a[q][k] = s * apk + c * aqk;
-                }
-            }
-        }
-    }
-    let mut e: Vec<f64> = (0..n).map(|i| a[i][i]).collect();
+    let m = faer::Mat::from_fn(n, n, |i, j| a[i][j]);
+    let mut e = m
+        .self_adjoint_eigenvalues(faer::Side::Lower)
+        .unwrap_or_else(|_| vec![f64::NAN; n]);
     e.sort_by(f64::total_cmp);
     e
 }

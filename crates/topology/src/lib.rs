@@ -50,12 +50,12 @@
 #![warn(missing_docs)]
 
 mod chain_complex;
-mod dense;
 pub mod chains;
 pub mod cohomology;
 pub mod cup;
 pub mod cut;
 pub mod cycles;
+mod dense;
 pub mod fundamental_group;
 pub mod harmonic;
 pub mod hodge;

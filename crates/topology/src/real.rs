@@ -599,4 +599,3 @@ fn orthonormalise(v: &mut [Vec<f64>]) {
         }
     }
 }
-
