@@ -326,19 +326,24 @@ pub const BUILTINS: &[Builtin] = &[
     ),
 ];
 
-const fn names<const L: usize>(table: &[Builtin]) -> [(&'static str, &'static str); L] {
-    let mut names = [("", ""); L];
-    let mut i = 0;
-    while i < L {
-        names[i] = (table[i].name, table[i].description);
-        i += 1;
-    }
-    names
+/// The `(name, description)` pairs of a table of built-ins, at compile time (a macro, as
+/// the two tables have different types and const fns cannot be generic over their fields).
+macro_rules! names_of {
+    ($table:expr) => {{
+        const L: usize = $table.len();
+        let mut names = [("", ""); L];
+        let mut i = 0;
+        while i < L {
+            names[i] = ($table[i].name, $table[i].description);
+            i += 1;
+        }
+        names
+    }};
 }
 
 /// The operator names with a one-line description; `k` stands for a degree digit (the
 /// names and descriptions of [`BUILTINS`]).
-pub const OPERATOR_NAMES: &[(&str, &str)] = &names::<{ BUILTINS.len() }>(BUILTINS);
+pub const OPERATOR_NAMES: &[(&str, &str)] = &names_of!(BUILTINS);
 
 fn parse_degree(name: &str, prefix: &str, suffix: &str) -> Option<usize> {
     let mid = name.strip_prefix(prefix)?.strip_suffix(suffix)?;
@@ -580,21 +585,10 @@ pub const FORM_BUILTINS: &[FormBuiltin] = &[
     },
 ];
 
-const fn form_names<const L: usize>(table: &[FormBuiltin]) -> [(&'static str, &'static str); L] {
-    let mut names = [("", ""); L];
-    let mut i = 0;
-    while i < L {
-        names[i] = (table[i].name, table[i].description);
-        i += 1;
-    }
-    names
-}
-
 /// The operators that need a given primal form β (one value per cell of its degree), with a
 /// one-line description: see [`Calculus::operator_by_name_with_form`] (the names and
 /// descriptions of [`FORM_BUILTINS`]).
-pub const FORM_OPERATOR_NAMES: &[(&str, &str)] =
-    &form_names::<{ FORM_BUILTINS.len() }>(FORM_BUILTINS);
+pub const FORM_OPERATOR_NAMES: &[(&str, &str)] = &names_of!(FORM_BUILTINS);
 
 fn unknown_form_operator(c: &dyn Builders, name: &str) -> DecError {
     c.unsupported(
