@@ -38,10 +38,12 @@
 //! ```
 
 #![warn(missing_docs)]
+#![cfg_attr(docsrs, feature(doc_cfg))]
 
 mod cell_complex;
 mod cubical;
 #[cfg(feature = "delaunay")]
+#[cfg_attr(docsrs, doc(cfg(feature = "delaunay")))]
 pub mod delaunay;
 mod digital;
 mod error;
@@ -50,9 +52,11 @@ pub mod generators;
 mod geometry;
 mod graph;
 mod incidence;
+pub mod input;
 pub mod io;
 mod manifold;
 mod polygonal;
+pub mod random;
 pub mod raster;
 pub mod repair;
 pub mod report;
@@ -69,6 +73,7 @@ pub use faces::FaceList;
 pub use geometry::{EdgeLengths, Embedded, Embedding, check_finite};
 pub use graph::Graph;
 pub use incidence::Incidence;
+pub use input::InputError;
 pub use manifold::{LinkDefect, SurfaceDefect, VoxelDefect};
 pub use polygonal::PolygonComplex;
 pub use raster::Image;

@@ -5,7 +5,11 @@ use thiserror::Error;
 
 /// What can go wrong building or applying DEC operators and solving with them.
 #[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
 pub enum DecError {
+    /// A wrong length, a non-finite value or an index out of range.
+    #[error(transparent)]
+    Input(#[from] stokes_complex::InputError),
     /// The complex itself is invalid.
     #[error(transparent)]
     Complex(#[from] ComplexError),
@@ -98,6 +102,14 @@ pub enum DecError {
     /// A matrix operation failed inside the linear algebra library.
     #[error("linear algebra failure: {0}")]
     LinearAlgebra(String),
+    /// A name that cannot be given to a registered operator.
+    #[error("cannot register an operator named {name:?}: {reason}")]
+    OperatorName {
+        /// The name.
+        name: String,
+        /// Why not.
+        reason: &'static str,
+    },
     /// A value that must be finite is not.
     #[error("{what} is not finite at index {index}")]
     NonFinite {
@@ -163,4 +175,10 @@ pub enum DecError {
         /// What it must be.
         reason: &'static str,
     },
+}
+
+impl From<std::convert::Infallible> for DecError {
+    fn from(never: std::convert::Infallible) -> Self {
+        match never {}
+    }
 }

@@ -87,6 +87,7 @@
 //! See [`Calculus`] for the signs of the dual derivative, the dual Hodge star and δ.
 
 #![warn(missing_docs)]
+#![cfg_attr(docsrs, feature(doc_cfg))]
 mod calculus;
 pub mod cotan;
 mod deflation;
@@ -123,7 +124,8 @@ pub use hot::{Hot, HotOptions, HotReport};
 pub use intrinsic::{IntrinsicLaplacian, IntrinsicTriangulation, intrinsic_delaunay_laplacian};
 pub use matrix::Matrix;
 pub use named::{
-    CellIndex, FORM_OPERATOR_NAMES, NamedOperator, OPERATOR_NAMES, VERTEX_OPERATOR_NAMES,
+    BUILTINS, Builtin, CellIndex, FORM_BUILTINS, FORM_OPERATOR_NAMES, FormBuiltin, NamedOperator,
+    OPERATOR_NAMES, OperatorBuilder, VERTEX_OPERATOR_NAMES,
 };
 pub use operator::{Operator, Space};
 pub use wedge::WedgeDegree;
