@@ -237,12 +237,10 @@ fn two_boxes_in_a_volume() {
     let mut rng = Rng::new(48);
     let q = |x: f64| (x.clamp(0.0, 1.0) * 255.0).round() / 255.0;
     let noisy: Vec<f64> = clean.iter().map(|c| q(c + 0.1 * rng.normal())).collect();
-    let lam: f64 = std::env::var("LAM")
-        .ok()
-        .and_then(|x| x.parse().ok())
-        .unwrap_or(0.01);
+    // the volume default λ (measured: the image default 0.01 gives 29.8 dB and v < 0.5 on
+    // only 86 % of the interface corners, the box rims staying high)
     let mut o = RestoreOptions::default();
-    o.schedule.lambdas = vec![lam];
+    o.schedule.lambdas = vec![volumes::VOLUME_LAMBDA];
     let r = volumes::restore_volume([n, n, n], &noisy, None, &o, |_| {}).unwrap();
     let u8: Vec<f64> = r.u.iter().map(|&x| q(x)).collect();
     let (before, after) = (
