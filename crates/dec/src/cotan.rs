@@ -38,6 +38,7 @@
 //! a few arrays of one entry per vertex.
 
 use crate::DecError;
+use crate::triangle::{self, is_degenerate};
 use faer::sparse::{SparseColMat, SymbolicSparseColMat};
 use stokes_complex::ComplexError;
 
@@ -74,14 +75,6 @@ struct TriangleGeometry {
     cot: [f64; 3],
     sq: [f64; 3],
     area: f64,
-}
-
-/// `true` when the area is too small for the cotangents to mean anything, or not finite
-/// (NaN included).
-#[inline(always)]
-fn is_degenerate(area: f64, max_sq: f64) -> bool {
-    let usable = area.is_finite() && area > 1e-14 * max_sq;
-    !usable
 }
 
 #[inline(always)]
@@ -138,43 +131,32 @@ enum IntrinsicFailure {
     Degenerate(f64),
 }
 
-/// The geometry of a triangle from the lengths of the edges opposite its corners.
+/// The geometry of a triangle from the lengths of the edges opposite its corners (area and
+/// cotangents by [`crate::triangle`]).
 #[inline(always)]
 fn intrinsic_geometry(l: [f64; 3]) -> Result<TriangleGeometry, IntrinsicFailure> {
     if !(l[0].is_finite() && l[1].is_finite() && l[2].is_finite()) {
         return Err(IntrinsicFailure::NonFinite);
     }
-    // Heron's formula in Kahan's numerically stable form: a ≥ b ≥ c.
-    let (mut a, mut b, mut c) = (l[0], l[1], l[2]);
-    if a < b {
-        std::mem::swap(&mut a, &mut b);
-    }
-    if b < c {
-        std::mem::swap(&mut b, &mut c);
-    }
-    if a < b {
-        std::mem::swap(&mut a, &mut b);
-    }
-    // c − (a − b) < 0 is a strict violation of a ≤ b + c (the subtraction a − b of the two
-    // largest is exact whenever a ≤ 2b, i.e. for every valid triangle).
-    let slack = c - (a - b);
-    // (The lengths are finite here, so no NaN can slip through these comparisons.)
-    if c <= 0.0 || slack < 0.0 {
-        return Err(IntrinsicFailure::Invalid);
-    }
-    let product = (a + (b + c)) * slack * (c + (a - b)) * (a + (b - c));
-    let area = 0.25 * product.sqrt();
-    if is_degenerate(area, a * a) {
+    let Some(area) = triangle::area(l) else {
+        // a tight inequality is a degenerate triangle of area 0, a strict violation invalid
+        let s = {
+            let mut s = l;
+            s.sort_by(|x, y| y.total_cmp(x));
+            s
+        };
+        return Err(if s[2] > 0.0 && s[2] - (s[0] - s[1]) == 0.0 {
+            IntrinsicFailure::Degenerate(0.0)
+        } else {
+            IntrinsicFailure::Invalid
+        });
+    };
+    let sq = [l[0] * l[0], l[1] * l[1], l[2] * l[2]];
+    if is_degenerate(area, sq[0].max(sq[1]).max(sq[2])) {
         return Err(IntrinsicFailure::Degenerate(area));
     }
-    let sq = [l[0] * l[0], l[1] * l[1], l[2] * l[2]];
-    let inv = 0.25 / area;
     Ok(TriangleGeometry {
-        cot: [
-            (sq[1] + sq[2] - sq[0]) * inv,
-            (sq[2] + sq[0] - sq[1]) * inv,
-            (sq[0] + sq[1] - sq[2]) * inv,
-        ],
+        cot: triangle::cotangents_with_area(l, area),
         sq,
         area,
     })

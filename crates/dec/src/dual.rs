@@ -308,21 +308,6 @@ pub(crate) fn simplicial_volumes(g: &dyn Geometry, center: Center) -> Result<Vol
     })
 }
 
-/// The area of the triangle with side lengths `l` by Heron's formula in Kahan's stable form:
-/// with the sides sorted a ≥ b ≥ c, ¼·√((a + (b + c))(c − (a − b))(c + (a − b))(a + (b − c))).
-/// `None` unless the sides are positive and finite and satisfy the strict triangle
-/// inequality.
-pub(crate) fn heron_area(l: [f64; 3]) -> Option<f64> {
-    let mut s = l;
-    s.sort_by(|x, y| y.total_cmp(x));
-    let (a, b, c) = (s[0], s[1], s[2]);
-    let q = (a + (b + c)) * (c - (a - b)) * (c + (a - b)) * (a + (b - c));
-    if !(q > 0.0) || !l.iter().all(|x| x.is_finite() && *x > 0.0) {
-        return None;
-    }
-    Some(0.25 * q.sqrt())
-}
-
 /// The three edges of 2-cell `t` in the order of its boundary column, or
 /// [`DecError::Unsupported`] (for the Hodge star of the dual named `dual`) if it is not a
 /// triangle.
@@ -404,8 +389,7 @@ fn polygon_error(name: &str) -> DecError {
 
 /// The circumcentric volumes of a triangle surface by the cotangent formulas, in one pass
 /// without allocation per triangle: |⋆e| = Σₜ (|e|/2) cot θₜ(e), |⋆v| = Σₜ (|e_vj|² cot θ_k +
-/// |e_vk|² cot θ_j)/8, with cot θᵢ = (lⱼ² + lₖ² − lᵢ²)/(4|t|) and Heron's area in its stable
-/// form. The fast kernel behind [`Circumcentric`] on triangle meshes; the flag sum
+/// |e_vk|² cot θ_j)/8, with the area and cot θᵢ of [`crate::triangle`]. The fast kernel behind [`Circumcentric`] on triangle meshes; the flag sum
 /// ([`circumcentric_reference`]) is its oracle.
 fn triangle_circumcentric(g: &dyn Geometry) -> Result<Volumes, DecError> {
     let (nv, ne, nf) = (g.num_cells(0), g.num_cells(1), g.num_cells(2));
@@ -424,12 +408,11 @@ fn triangle_circumcentric(g: &dyn Geometry) -> Result<Volumes, DecError> {
     for t in 0..nf {
         let es = triangle_edges(d2, t, "circumcentric")?;
         let l = [len[es[0]], len[es[1]], len[es[2]]];
-        let at = heron_area(l).ok_or(DecError::InvalidMetric { simplex: t, dim: 2 })?;
+        let at = crate::triangle::area(l).ok_or(DecError::InvalidMetric { simplex: t, dim: 2 })?;
         area[t] = at;
         let l2 = [l[0] * l[0], l[1] * l[1], l[2] * l[2]];
-        for i in 0..3 {
-            let (j, k) = ((i + 1) % 3, (i + 2) % 3);
-            let cot = (l2[j] + l2[k] - l2[i]) / (4.0 * at);
+        let cots = crate::triangle::cotangents_with_area(l, at);
+        for (i, &cot) in cots.iter().enumerate() {
             dual1[es[i]] += 0.5 * l[i] * cot;
             // edge i's endpoints each get |e_i|² cot θᵢ / 8
             let (p, r) = ends(es[i]);

@@ -25,6 +25,7 @@
 use crate::DecError;
 use crate::cotan::{self, CotanMatrices};
 use crate::geometry::Geometry;
+use crate::triangle;
 use faer::sparse::SparseColMat;
 use stokes_complex::{
     CellComplex, CellShape, ComplexError, Embedded, Embedding, Incidence, NONE, SurfaceMesh,
@@ -101,17 +102,6 @@ fn next(h: usize) -> usize {
 
 fn prev(h: usize) -> usize {
     if h % 3 == 0 { h + 2 } else { h - 1 }
-}
-
-/// The area of a triangle from its lengths by Heron's formula in Kahan's stable sorted form;
-/// `None` when it is not positive and finite (a violated or tight triangle inequality, a NaN).
-fn heron(a: f64, b: f64, c: f64) -> Option<f64> {
-    let mut s = [a, b, c];
-    s.sort_by(|x, y| y.total_cmp(x));
-    let (a, b, c) = (s[0], s[1], s[2]);
-    let q = (a + (b + c)) * (c - (a - b)) * (c + (a - b)) * (a + (b - c));
-    let area = 0.25 * q.sqrt();
-    (q > 0.0 && area.is_finite() && area > 0.0).then_some(area)
 }
 
 impl IntrinsicTriangulation {
@@ -271,7 +261,7 @@ impl IntrinsicTriangulation {
     /// equality) a triangle inequality.
     pub fn area(&self, f: usize) -> Result<f64, DecError> {
         let [a, b, c] = self.face_lengths(f);
-        heron(a, b, c).ok_or(DecError::InvalidMetric { simplex: f, dim: 2 })
+        triangle::area([a, b, c]).ok_or(DecError::InvalidMetric { simplex: f, dim: 2 })
     }
 
     /// The total area Σ |t|, unchanged by flips (up to rounding).
@@ -297,7 +287,8 @@ impl IntrinsicTriangulation {
             let a = self.lengths[self.he_edge[h] as usize];
             let b = self.lengths[self.he_edge[next(h)] as usize];
             let c = self.lengths[self.he_edge[prev(h)] as usize];
-            let area = heron(a, b, c).ok_or(DecError::InvalidMetric { simplex: f, dim: 2 })?;
+            let area =
+                triangle::area([a, b, c]).ok_or(DecError::InvalidMetric { simplex: f, dim: 2 })?;
             let x = (b * b + c * c - a * a) / (4.0 * area);
             if x.is_finite() {
                 Ok(x)
@@ -445,16 +436,16 @@ impl IntrinsicTriangulation {
             length,
             area,
         };
-        let af = heron(lij, ljk, lki).ok_or(fail(f64::NAN, 0.0))?;
-        let ag = heron(lij, lil, llj).ok_or(fail(f64::NAN, 0.0))?;
+        let af = triangle::area([lij, ljk, lki]).ok_or(fail(f64::NAN, 0.0))?;
+        let ag = triangle::area([lij, lil, llj]).ok_or(fail(f64::NAN, 0.0))?;
         let xk = (lij * lij + lki * lki - ljk * ljk) / (2.0 * lij);
         let yk = 2.0 * af / lij;
         let xl = (lij * lij + lil * lil - llj * llj) / (2.0 * lij);
         let yl = -2.0 * ag / lij;
         let lkl = ((xk - xl) * (xk - xl) + (yk - yl) * (yk - yl)).sqrt();
         // the new triangles (k, i, l) and (l, j, k)
-        let a1 = heron(lki, lil, lkl);
-        let a2 = heron(llj, ljk, lkl);
+        let a1 = triangle::area([lki, lil, lkl]);
+        let a2 = triangle::area([llj, ljk, lkl]);
         let (Some(_), Some(_)) = (a1, a2) else {
             return Err(fail(lkl, a1.unwrap_or(0.0).min(a2.unwrap_or(0.0))));
         };

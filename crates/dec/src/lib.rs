@@ -103,6 +103,7 @@ mod operator;
 pub mod ordering;
 pub mod solve;
 pub mod spectrum;
+pub mod triangle;
 pub mod wedge;
 mod weighted;
 pub mod whitney;

@@ -12,8 +12,7 @@
 
 use crate::DecError;
 use crate::dual::{
-    Center, DualStructure, V, Volumes, det, dot, heron_area, simplicial_volumes, sub,
-    triangle_edges,
+    Center, DualStructure, V, Volumes, det, dot, simplicial_volumes, sub, triangle_edges,
 };
 use crate::geometry::Geometry;
 use stokes_complex::{CellComplex, CellShape, Embedding};
@@ -236,8 +235,8 @@ pub(crate) struct Corners {
     pub(crate) cot: [f64; 3],
 }
 
-/// The [`Corners`] of every triangle of `g` from its edge lengths (Heron's area in its stable
-/// form, cot θ_c = (l_a² + l_b² − l_c²)/(4|t|)). Errors name the triangle: not a triangle
+/// The [`Corners`] of every triangle of `g` from its edge lengths (area and cotangents by
+/// [`crate::triangle`]). Errors name the triangle: not a triangle
 /// ([`DecError::Unsupported`] for the dual called `dual`), or lengths that violate the triangle
 /// inequality ([`DecError::InvalidMetric`]).
 pub(crate) fn triangle_corners(g: &dyn Geometry, dual: &str) -> Result<Vec<Corners>, DecError> {
@@ -270,13 +269,9 @@ pub(crate) fn triangle_corners(g: &dyn Geometry, dual: &str) -> Result<Vec<Corne
             return Err(DecError::InvalidMetric { simplex: t, dim: 2 });
         }
         let l = [len[opp[0]], len[opp[1]], len[opp[2]]];
-        let area = heron_area(l).ok_or(DecError::InvalidMetric { simplex: t, dim: 2 })?;
-        let l2 = [l[0] * l[0], l[1] * l[1], l[2] * l[2]];
-        let mut cot = [0.0; 3];
-        for i in 0..3 {
-            let (j, k) = ((i + 1) % 3, (i + 2) % 3);
-            cot[i] = (l2[j] + l2[k] - l2[i]) / (4.0 * area);
-        }
+        let area =
+            crate::triangle::area(l).ok_or(DecError::InvalidMetric { simplex: t, dim: 2 })?;
+        let cot = crate::triangle::cotangents_with_area(l, area);
         out.push(Corners {
             vtx,
             opp,

@@ -42,6 +42,7 @@
 use crate::FieldsError;
 use std::f64::consts::{PI, TAU};
 use stokes_complex::{EdgeLengths, Embedded, NONE, SurfaceMesh};
+use stokes_dec::triangle;
 
 /// `x` wrapped into the principal interval (−π, π].
 pub fn wrap_angle(x: f64) -> f64 {
@@ -52,18 +53,12 @@ pub fn wrap_angle(x: f64) -> f64 {
     y
 }
 
-/// The interior angle opposite side `a` of a triangle with sides `a`, `b`, `c`, by the
-/// half-angle formula `tan(α/2) = √((a−b+c)(a+b−c) / ((a+b+c)(−a+b+c)))` (accurate also for
-/// needle triangles); `None` unless the strict triangle inequality holds.
+/// The interior angle opposite side `a` of a triangle with sides `a`, `b`, `c`, by Kahan's
+/// half-angle formula ([`stokes_dec::triangle::angles`]); `None` unless the strict triangle
+/// inequality holds.
+#[deprecated(note = "use stokes_dec::triangle::angles, the workspace's one triangle module")]
 pub fn corner_angle(a: f64, b: f64, c: f64) -> Option<f64> {
-    let p = a - b + c;
-    let q = a + b - c;
-    let r = a + b + c;
-    let s = -a + b + c;
-    if !(p > 0.0 && q > 0.0 && r > 0.0 && s > 0.0) {
-        return None;
-    }
-    Some(2.0 * ((p * q) / (r * s)).sqrt().atan())
+    triangle::angles([a, b, c]).map(|t| t[0])
 }
 
 /// The Levi-Civita connection of a triangle mesh with edge lengths (see the
@@ -78,6 +73,8 @@ pub struct Connection<'a> {
     lengths: Vec<f64>,
     /// Interior angle at the origin of each half-edge, in its face.
     corner: Vec<f64>,
+    /// The cotangent of that angle.
+    cot: Vec<f64>,
     /// Direction of each half-edge in its face's frame.
     he_angle: Vec<f64>,
     /// Direction of each half-edge at its origin in the vertex frame.
@@ -136,6 +133,7 @@ impl<'a> Connection<'a> {
         let nf = mesh.num_faces();
         let nh = mesh.num_halfedges();
         let mut corner = vec![0.0; nh];
+        let mut cot = vec![0.0; nh];
         let mut he_angle = vec![0.0; nh];
         let mut area = vec![0.0; nf];
         for f in 0..nf {
@@ -149,21 +147,21 @@ impl<'a> Connection<'a> {
                 lengths[mesh.edge(h0 + 1)],
                 lengths[mesh.edge(h0 + 2)],
             ];
+            let degenerate = FieldsError::FieldDegenerateFace {
+                face: f,
+                lengths: l,
+            };
+            let (angles, cots) = triangle::angles_and_cotangents(l).ok_or(degenerate)?;
             for k in 0..3 {
                 // corner at origin(h_k): between h_k and h_{k-1}; opposite side h_{k+1}
-                let a = l[(k + 1) % 3];
-                let b = l[k];
-                let c = l[(k + 2) % 3];
-                corner[h0 + k] = corner_angle(a, b, c).ok_or(FieldsError::FieldDegenerateFace {
-                    face: f,
-                    lengths: l,
-                })?;
+                corner[h0 + k] = angles[(k + 1) % 3];
+                cot[h0 + k] = cots[(k + 1) % 3];
             }
             he_angle[h0] = 0.0;
             he_angle[h0 + 1] = PI - corner[h0 + 1];
             he_angle[h0 + 2] = he_angle[h0 + 1] + PI - corner[h0 + 2];
-            let s = 0.5 * (l[0] + l[1] + l[2]);
-            area[f] = (s * (s - l[0]) * (s - l[1]) * (s - l[2])).max(0.0).sqrt();
+            // valid lengths (checked above) have an area
+            area[f] = triangle::area(l).unwrap_or(0.0);
         }
         let nv = mesh.num_vertices();
         let mut angle_sum = vec![0.0; nv];
@@ -194,6 +192,7 @@ impl<'a> Connection<'a> {
             mesh,
             lengths: lengths.to_vec(),
             corner,
+            cot,
             he_angle,
             he_vertex_angle,
             angle_sum,
@@ -216,6 +215,12 @@ impl<'a> Connection<'a> {
         self.corner[h]
     }
 
+    /// The cotangent of [`corner_angle`](Self::corner_angle)`(h)`, computed once with the angle
+    /// from the lengths ([`stokes_dec::triangle::cotangents`]; negative at an obtuse corner).
+    pub fn corner_cotangent(&self, h: usize) -> f64 {
+        self.cot[h]
+    }
+
     /// The direction of half-edge `h` in the frame of its face (see the module conventions).
     pub fn halfedge_angle(&self, h: usize) -> f64 {
         self.he_angle[h]
@@ -227,7 +232,7 @@ impl<'a> Connection<'a> {
         self.he_vertex_angle[h]
     }
 
-    /// The area of face `f` (Heron's formula from the lengths).
+    /// The area of face `f` (Heron's formula in Kahan's stable form, [`stokes_dec::triangle::area`]).
     pub fn face_area(&self, f: usize) -> f64 {
         self.area[f]
     }

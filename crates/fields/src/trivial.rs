@@ -294,8 +294,8 @@ pub fn cotan_edge_weights(conn: &Connection<'_>) -> Vec<f64> {
     let mesh = conn.mesh();
     let mut c = vec![0.0; mesh.num_edges()];
     for h in 0..mesh.num_halfedges() {
-        let opposite = conn.corner_angle(mesh.prev(h));
-        c[mesh.edge(h)] += 0.5 / opposite.tan();
+        // the corner at the origin of prev(h) is the one opposite h
+        c[mesh.edge(h)] += 0.5 * conn.corner_cotangent(mesh.prev(h));
     }
     c
 }

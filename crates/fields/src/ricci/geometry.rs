@@ -1,32 +1,7 @@
-//! Triangle geometry from edge lengths, and Lobachevsky's function.
+//! Lobachevsky's function (the triangle geometry itself is [`stokes_dec::triangle`]).
 
 use std::f64::consts::PI;
 use std::sync::OnceLock;
-
-/// The angles and their cotangents opposite the three lengths `l` of a Euclidean triangle, by
-/// the half-angle formula `tan(α/2) = √((s−b)(s−c) / (s(s−a)))`, `cot α = (1 − t²)/(2t)`
-/// with `t = tan(α/2)` (accurate also for needles). `None` unless all three strict triangle
-/// inequalities hold and the lengths are finite and positive.
-pub(crate) fn triangle_angles(l: [f64; 3]) -> Option<([f64; 3], [f64; 3])> {
-    let [a, b, c] = l;
-    if !(a.is_finite() && b.is_finite() && c.is_finite() && a > 0.0 && b > 0.0 && c > 0.0) {
-        return None;
-    }
-    let (sa, sb, sc) = (0.5 * (b + c - a), 0.5 * (a + c - b), 0.5 * (a + b - c));
-    if !(sa > 0.0 && sb > 0.0 && sc > 0.0) {
-        return None;
-    }
-    let s = 0.5 * (a + b + c);
-    let half = |x: f64, y: f64, z: f64| ((y * z) / (s * x)).sqrt(); // tan(α/2), x = s − a
-    let t = [half(sa, sb, sc), half(sb, sa, sc), half(sc, sa, sb)];
-    let mut ang = [0.0; 3];
-    let mut cot = [0.0; 3];
-    for i in 0..3 {
-        ang[i] = 2.0 * t[i].atan();
-        cot[i] = (1.0 - t[i] * t[i]) / (2.0 * t[i]);
-    }
-    Some((ang, cot))
-}
 
 /// The number of terms of the Clausen series: on |θ| ≤ π the n-th term is below
 /// `q^n / (2n²)` with `q = (θ/2π)² ≤ 1/4`, under 1e-17 for n = 24.
@@ -101,18 +76,5 @@ mod tests {
             let d = (lobachevsky(x + h) - lobachevsky(x - h)) / (2.0 * h);
             assert!((d + (2.0 * f64::sin(x)).ln()).abs() < 1e-7, "x = {x}");
         }
-    }
-
-    #[test]
-    fn triangle_angles_match_the_law_of_cosines() {
-        let l = [3.0, 4.0, 5.0];
-        let (a, c) = triangle_angles(l).unwrap();
-        assert!((a[2] - PI / 2.0).abs() < 1e-15);
-        assert!((a[0] - (0.6f64).asin()).abs() < 1e-15);
-        assert!((a.iter().sum::<f64>() - PI).abs() < 1e-15);
-        assert!(c[2].abs() < 1e-15);
-        assert!((c[0] - 4.0 / 3.0).abs() < 1e-14);
-        assert!(triangle_angles([1.0, 2.0, 3.0]).is_none());
-        assert!(triangle_angles([1.0, 1.0, f64::NAN]).is_none());
     }
 }

@@ -2,13 +2,13 @@
 //! complement.
 
 use super::FlatMetric;
-use super::geometry::triangle_angles;
 use crate::FieldsError;
 use std::collections::VecDeque;
 use std::io::Write;
 use std::path::Path;
 use stokes_complex::NONE;
 use stokes_complex::io::{IoError, write_atomic};
+use stokes_dec::triangle::angles_and_cotangents;
 
 /// An isometric immersion of a flat metric's triangulation in the plane: per-corner `(u, v)`
 /// coordinates, the surface cut open along every edge not crossed by the dual spanning tree
@@ -177,7 +177,7 @@ pub(crate) fn layout(m: &FlatMetric) -> Result<Layout, FieldsError> {
     let len = |h: usize| m.lengths[m.halfedge_edge[h] as usize];
     let angles = |f: usize| -> Result<[f64; 3], FieldsError> {
         let l = [len(3 * f), len(3 * f + 1), len(3 * f + 2)];
-        match triangle_angles(l) {
+        match angles_and_cotangents(l) {
             // corner c is opposite half-edge c + 1
             Some((a, _)) => Ok([a[1], a[2], a[0]]),
             None => Err(FieldsError::RicciTriangleInequality {

@@ -70,12 +70,13 @@ pub use ptolemy::Flip;
 
 use crate::FieldsError;
 use faer::sparse::{Pair, SparseColMat, SymbolicSparseColMat};
-use geometry::{lobachevsky, triangle_angles};
+use geometry::lobachevsky;
 use ptolemy::Triangulation;
 use std::f64::consts::PI;
 use stokes_complex::{CellComplex, EdgeLengths, NONE, SurfaceMesh};
 use stokes_dec::Intrinsic;
 use stokes_dec::solve::SpdSolver;
+use stokes_dec::triangle::angles_and_cotangents;
 
 /// Which discrete conformal structure the flow uses.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -276,7 +277,7 @@ impl FlatMetric {
         let mut out = vec![f64::NAN; 3 * self.faces.len()];
         for f in 0..self.faces.len() {
             let l = [0, 1, 2].map(|c| self.lengths[self.halfedge_edge[3 * f + c] as usize]);
-            if let Some((a, _)) = triangle_angles(l) {
+            if let Some((a, _)) = angles_and_cotangents(l) {
                 for c in 0..3 {
                     out[3 * f + c] = a[(c + 1) % 3];
                 }
@@ -503,7 +504,7 @@ impl Flow {
         let mut scale = 0.0;
         for f in 0..t.num_faces() {
             let l = self.face_lengths(f, u);
-            let Some((a, _)) = triangle_angles(l) else {
+            let Some((a, _)) = angles_and_cotangents(l) else {
                 return Err((f, l));
             };
             for c in 0..3 {
@@ -550,7 +551,7 @@ impl Flow {
     /// `J[a][b] = ∂θ_a/∂u_b` of face `f` (corner angles by corner), or `None` if degenerate.
     fn face_jacobian(&self, f: usize, u: &[f64]) -> Option<[[f64; 3]; 3]> {
         let l = self.face_lengths(f, u);
-        let (a, cot) = triangle_angles(l)?;
+        let (a, cot) = angles_and_cotangents(l)?;
         let corner_cot = [cot[1], cot[2], cot[0]];
         let mut j = [[0.0; 3]; 3];
         match self.scheme {
@@ -842,7 +843,7 @@ pub fn ricci_flow(
     // input metric check
     for f in 0..mesh.num_faces() {
         let fl = [0, 1, 2].map(|c| l[mesh.edge(3 * f + c)]);
-        if triangle_angles(fl).is_none() {
+        if angles_and_cotangents(fl).is_none() {
             return Err(FieldsError::RicciTriangleInequality {
                 iteration: 0,
                 face: f,
@@ -1108,7 +1109,7 @@ mod tests {
             let j = flow.face_jacobian(f, &u).unwrap();
             let verts = [0, 1, 2].map(|c| flow.tri.vert[3 * f + c] as usize);
             let angles = |u: &[f64]| {
-                let (a, _) = triangle_angles(flow.face_lengths(f, u)).unwrap();
+                let (a, _) = angles_and_cotangents(flow.face_lengths(f, u)).unwrap();
                 [a[1], a[2], a[0]]
             };
             for y in 0..3 {
