@@ -552,6 +552,25 @@ impl IntrinsicTriangulation {
             .collect()
     }
 
+    /// The cotangent weight `½ Σ cot θ` of every edge, summed over the angles opposite it in
+    /// its one or two triangles: the circumcentric `|⋆e| / |e|` of this triangulation,
+    /// `≥ 0` on interior edges once it is Delaunay (up to [`DELAUNAY_TOLERANCE`]).
+    ///
+    /// # Errors
+    /// [`DecError::InvalidMetric`] naming a triangle whose lengths cannot be realised.
+    pub fn edge_cotan_weights(&self) -> Result<Vec<f64>, DecError> {
+        let mut w = vec![0.0; self.lengths.len()];
+        for f in 0..self.faces.len() {
+            let cot = triangle::cotangents(self.face_lengths(f))
+                .ok_or(DecError::InvalidMetric { simplex: f, dim: 2 })?;
+            for (c, cot) in cot.iter().enumerate() {
+                // half-edge 3f + c + 1 runs between the two corners other than c
+                w[self.he_edge[3 * f + (c + 1) % 3] as usize] += 0.5 * cot;
+            }
+        }
+        Ok(w)
+    }
+
     /// The cotangent matrices of this triangulation ([`cotan::assemble_intrinsic`] on its
     /// triangles and lengths): rows and columns are the input's vertices.
     ///

@@ -96,6 +96,7 @@ mod form;
 mod geometry;
 pub mod hot;
 pub mod intrinsic;
+pub mod intrinsic_dual;
 pub mod lie;
 mod matrix;
 mod named;
@@ -120,6 +121,7 @@ pub use form::{Dual0, Dual1, Dual2, Dual3, Form, Primal0, Primal1, Primal2, Prim
 pub use geometry::{Geometry, Intrinsic, LocalSimplex, local_simplex};
 pub use hot::{Hot, HotOptions, HotReport};
 pub use intrinsic::{IntrinsicLaplacian, IntrinsicTriangulation, intrinsic_delaunay_laplacian};
+pub use intrinsic_dual::IntrinsicDelaunay;
 pub use matrix::Matrix;
 pub use named::{CellIndex, FORM_OPERATOR_NAMES, NamedOperator, OPERATOR_NAMES};
 pub use operator::{Operator, Space};
