@@ -48,6 +48,12 @@ pub struct HarmonicArgs {
     /// Seed of the random forms.
     #[arg(long, default_value_t = 1)]
     seed: u64,
+    /// The dual structure (Hodge stars). Without it: circumcentric, falling back to
+    /// barycentric (positive stars) where the circumcentric systems cannot be solved (the
+    /// JSON's `dual` names the one used). `intrinsic-delaunay`: the intrinsic Delaunay ⋆₀ and
+    /// its positive ⋆₁ rule on the input's edges (surface meshes).
+    #[arg(long, value_enum)]
+    dual: Option<HarmonicDual>,
     /// Print one JSON object on stdout.
     #[arg(long)]
     json: bool,
@@ -58,10 +64,46 @@ pub struct HarmonicArgs {
 
 type Calc<'a> = Calculus<&'a Embedded<SurfaceMesh>, Dim2>;
 
+/// The duals `harmonic --dual` offers.
+#[derive(Clone, Copy, Debug, clap::ValueEnum, PartialEq, Eq)]
+pub enum HarmonicDual {
+    /// Circumcentric dual (signed cotangent stars).
+    Circumcentric,
+    /// Barycentric dual (positive stars).
+    Barycentric,
+    /// Intrinsic Delaunay dual (positive ⋆₁ on the input's edges; triangle surfaces).
+    IntrinsicDelaunay,
+}
+
+impl HarmonicDual {
+    /// The duals to try in order: the one asked for alone, else circumcentric then
+    /// barycentric.
+    fn candidates(choice: Option<HarmonicDual>) -> Vec<HarmonicDual> {
+        match choice {
+            Some(d) => vec![d],
+            None => vec![HarmonicDual::Circumcentric, HarmonicDual::Barycentric],
+        }
+    }
+
+    /// The calculus of `g` with this dual.
+    fn calculus<G: stokes_dec::Geometry, N: stokes_dec::Dimension>(
+        self,
+        g: G,
+    ) -> Result<Calculus<G, N>, stokes_dec::DecError> {
+        match self {
+            HarmonicDual::Circumcentric => Calculus::new(g),
+            HarmonicDual::Barycentric => Calculus::with_dual(g, Barycentric),
+            HarmonicDual::IntrinsicDelaunay => {
+                Calculus::with_dual(g, stokes_dec::IntrinsicDelaunay::default())
+            }
+        }
+    }
+}
+
 /// What was computed, with the dual that worked.
 struct Basis<'a> {
     calc: Calc<'a>,
-    star: &'static str,
+    star: String,
     method: &'static str,
     basis: HarmonicBasis,
     cohomology: Option<CohomologyBasis>,
@@ -72,17 +114,14 @@ struct Basis<'a> {
 fn compute<'a>(
     surface: &'a Embedded<SurfaceMesh>,
     b1: usize,
-    random: bool,
-    seed: u64,
+    a: &HarmonicArgs,
 ) -> crate::CliResult<Basis<'a>> {
+    let (random, seed) = (a.random, a.seed);
     let closed = surface.boundary_facets().is_empty() && surface.complex().is_orientable();
     let mut first_err = None;
-    for star in ["circumcentric", "barycentric"] {
-        let calc = if star == "circumcentric" {
-            Calculus::new(surface)?
-        } else {
-            Calculus::with_dual(surface, Barycentric)?
-        };
+    for dual in HarmonicDual::candidates(a.dual) {
+        let calc: Calc = dual.calculus(surface)?;
+        let star = calc.dual_name().to_string();
         let r = if closed && !random {
             harmonic_basis_from_cohomology(&calc, surface.complex())
                 .map(|(c, b)| (b, Some(c), "cohomology"))
@@ -134,15 +173,16 @@ fn read_form(path: &Path, n: usize) -> crate::CliResult<Vec<f64>> {
 }
 
 /// The Hodge decomposition report of the form in `path`.
-fn hodge_report(surface: &Embedded<SurfaceMesh>, path: &Path) -> crate::CliResult<Value> {
+fn hodge_report(
+    surface: &Embedded<SurfaceMesh>,
+    path: &Path,
+    choice: Option<HarmonicDual>,
+) -> crate::CliResult<Value> {
     let values = read_form(path, surface.num_cells(1))?;
     let mut first_err = None;
-    for star in ["circumcentric", "barycentric"] {
-        let calc: Calc = if star == "circumcentric" {
-            Calculus::new(surface)?
-        } else {
-            Calculus::with_dual(surface, Barycentric)?
-        };
+    for dual in HarmonicDual::candidates(choice) {
+        let calc: Calc = dual.calculus(surface)?;
+        let star = calc.dual_name().to_string();
         let solver = match HodgeSolver::new(&calc) {
             Ok(s) => s,
             Err(e) => {
@@ -175,6 +215,7 @@ fn hodge_report(surface: &Embedded<SurfaceMesh>, path: &Path) -> crate::CliResul
         return Ok(json!({
             "file": path.display().to_string(),
             "star": star,
+            "dual": star,
             "norm": nw,
             "exact_norm": ne,
             "coexact_norm": nc,
@@ -248,9 +289,19 @@ where
     let b1 = stokes_topology::homology(&c)?.betti[1];
     // circumcentric first; where its stars degenerate (right angles: Kuhn tetrahedra), the
     // barycentric dual, whose stars are positive
-    let circumcentric = Calculus::<&G, N>::new(&c)?;
+    if let Some(d) = a.dual {
+        if d == HarmonicDual::IntrinsicDelaunay {
+            return Err(format!(
+                "--dual intrinsic-delaunay needs a triangle surface mesh, not a {kind}"
+            )
+            .into());
+        }
+    }
+    let first = a.dual.unwrap_or(HarmonicDual::Circumcentric);
+    let circumcentric = first.calculus::<&G, N>(&c)?;
     let (basis, star) = match random_harmonic_basis(&circumcentric, b1, a.seed) {
         Ok(b) => (b, circumcentric.dual_name().to_string()),
+        Err(e) if a.dual.is_some() => return Err(e.into()),
         Err(e) => {
             let barycentric = Calculus::<&G, N>::with_dual(&c, Barycentric)?;
             let b = random_harmonic_basis(&barycentric, b1, a.seed)?;
@@ -265,6 +316,7 @@ where
         "betti1": b1,
         "method": "random",
         "star": star,
+        "dual": star,
         "closed_residual": basis.closed_residual,
         "coclosed_residual": basis.coclosed_residual,
         "seconds": start.elapsed().as_secs_f64(),
@@ -328,7 +380,7 @@ pub fn run(a: &HarmonicArgs) -> crate::CliResult<()> {
     }
     let start = Instant::now();
     let b1 = stokes_topology::homology(&surface)?.betti[1];
-    let computed = compute(&surface, b1, a.random, a.seed)?;
+    let computed = compute(&surface, b1, a)?;
     let forms = &computed.basis.forms;
     let mut report = serde_json::Map::new();
     report.insert("input".into(), json!(name));
@@ -336,6 +388,7 @@ pub fn run(a: &HarmonicArgs) -> crate::CliResult<()> {
     report.insert("betti1".into(), json!(b1));
     report.insert("method".into(), json!(computed.method));
     report.insert("star".into(), json!(computed.star));
+    report.insert("dual".into(), json!(computed.star));
     report.insert(
         "closed_residual".into(),
         json!(computed.basis.closed_residual),
@@ -362,7 +415,7 @@ pub fn run(a: &HarmonicArgs) -> crate::CliResult<()> {
         );
     }
     if let Some(p) = &a.hodge {
-        report.insert("hodge".into(), hodge_report(&surface, p)?);
+        report.insert("hodge".into(), hodge_report(&surface, p, a.dual)?);
     }
     let need_sharp = a.out.is_some() || a.png.is_some();
     let sharps: Vec<Vec<[f64; 3]>> = if need_sharp {

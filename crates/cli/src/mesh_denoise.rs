@@ -20,6 +20,20 @@ pub enum DualArg {
     /// Circumcentric dual (Bonneel, Coeurjolly, Gueth, Lachaud 2018): refused on meshes with a
     /// non-positive ⋆₁.
     Circumcentric,
+    /// Intrinsic Delaunay dual: the intrinsic Delaunay ⋆₀ and its positive ⋆₁ rule on the
+    /// input's edges (positive on every mesh; see stokes-dec's `intrinsic_dual`).
+    IntrinsicDelaunay,
+}
+
+impl DualArg {
+    /// The library's dual.
+    pub fn mesh_dual(self) -> MeshDual {
+        match self {
+            DualArg::Barycentric => MeshDual::Barycentric,
+            DualArg::Circumcentric => MeshDual::Circumcentric,
+            DualArg::IntrinsicDelaunay => MeshDual::IntrinsicDelaunay,
+        }
+    }
 }
 
 /// The AT options on meshes, lengths in units of the mean edge length.
@@ -73,10 +87,7 @@ impl MeshAtArgs {
             outer_iterations: self.iterations,
             vertex_iterations: self.vertex_iterations,
             tol: self.tol,
-            dual: match self.dual {
-                DualArg::Barycentric => MeshDual::Barycentric,
-                DualArg::Circumcentric => MeshDual::Circumcentric,
-            },
+            dual: self.dual.mesh_dual(),
             ..MeshOptions::default()
         }
     }
@@ -90,7 +101,7 @@ impl MeshAtArgs {
             "max_rounds": self.iterations,
             "vertex_iterations": self.vertex_iterations,
             "tol": self.tol,
-            "dual": format!("{:?}", self.dual).to_lowercase(),
+            "dual": self.dual.mesh_dual().name(),
         })
     }
 }

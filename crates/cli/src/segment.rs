@@ -39,6 +39,9 @@ pub struct SegmentArgs {
         allow_negative_numbers = true
     )]
     pub mesh_lambda: f64,
+    /// With --mesh: the dual structure (Hodge stars) of the AT steps, as in `mesh-denoise`.
+    #[arg(long = "dual", value_enum, default_value_t = crate::mesh_denoise::DualArg::Barycentric, requires = "mesh")]
+    pub mesh_dual: crate::mesh_denoise::DualArg,
     /// With --mesh: regions with fewer faces than this fraction of all faces (and than 16)
     /// are merged into the neighbour they share most edges with.
     #[arg(
@@ -100,6 +103,7 @@ fn run_mesh(a: &SegmentArgs, path: &std::path::Path) -> crate::CliResult<()> {
     let options = MeshOptions {
         alpha: a.mesh_alpha,
         lambda: a.mesh_lambda,
+        dual: a.mesh_dual.mesh_dual(),
         ..MeshOptions::default()
     };
     let seg = MeshSegmentOptions {
@@ -147,6 +151,7 @@ fn run_mesh(a: &SegmentArgs, path: &std::path::Path) -> crate::CliResult<()> {
             "min_fraction": a.min_fraction,
             "alpha": a.mesh_alpha,
             "lambda": a.mesh_lambda,
+            "dual": options.dual.name(),
             "out": mesh_out.name(),
             "written": written,
         });
@@ -161,9 +166,10 @@ fn run_mesh(a: &SegmentArgs, path: &std::path::Path) -> crate::CliResult<()> {
         input.data.faces.len()
     );
     crate::say!(
-        "AT on normals: alpha {}, lambda {} (mean edge lengths); {} rounds",
+        "AT on normals: alpha {}, lambda {} (mean edge lengths), {} dual; {} rounds",
         a.mesh_alpha,
         a.mesh_lambda,
+        options.dual.name(),
         r.iterations
     );
     crate::say!("regions: {} (sizes {:?})", s.regions, s.sizes);

@@ -12,7 +12,7 @@ use stokes_complex::{Embedded, Image, PolygonComplex};
 use stokes_dec::spectrum::{EigenOptions, EigenPairs, MassMatrix, smallest_eigenpairs};
 use stokes_dec::{
     Barycentric, Calculus, Circumcentric, D0, D1, DecError, Dim2, Dim3, Dimension, Form, Geometry,
-    Hot, InDim, MixedVoronoi, Primal,
+    Hot, InDim, IntrinsicDelaunay, MixedVoronoi, Primal,
 };
 
 /// Arguments of `stokes spectrum`.
@@ -204,6 +204,14 @@ where
                     Calculus::<_, N>::with_dual(&g, Hot::default())?.hodge_pencil::<D0>()?;
                 (l, m, "hot")
             }
+            // the vertex Laplacian and mass of the intrinsic Delaunay triangulation itself
+            // (the input's vertices)
+            Some(DualChoice::IntrinsicDelaunay) => {
+                let (t, _) = IntrinsicDelaunay::default().triangulation(&g)?;
+                let (l, m) = Calculus::<_, Dim2>::new(&t)?.hodge_pencil::<D0>()?;
+                (l, m, "intrinsic-delaunay")
+            }
+            Some(DualChoice::Weighted) => return Err(weighted_unsupported()),
             choice => {
                 let circ = Calculus::<_, N>::with_dual(&g, Circumcentric)?;
                 let mixed = Calculus::<_, N>::with_dual(&g, MixedVoronoi)?;
@@ -267,8 +275,20 @@ where
     match a.dual {
         Some(DualChoice::Barycentric) => run(&Calculus::with_dual(&g, Barycentric)?, "barycentric"),
         Some(DualChoice::Hot) => run(&Calculus::with_dual(&g, Hot::default())?, "hot"),
+        Some(DualChoice::IntrinsicDelaunay) => run(
+            &Calculus::with_dual(&g, IntrinsicDelaunay::default())?,
+            "intrinsic-delaunay",
+        ),
+        Some(DualChoice::Weighted) => Err(weighted_unsupported()),
         _ => run(&Calculus::with_dual(&g, Circumcentric)?, "circumcentric"),
     }
+}
+
+/// `spectrum` takes no vertex weights, so no weighted dual.
+fn weighted_unsupported() -> Box<dyn std::error::Error> {
+    "--dual weighted needs vertex weights, which spectrum does not take: use `stokes operator \
+     --dual weighted --weights FILE`"
+        .into()
 }
 
 /// How many eigenvalues are zero to round-off: below 10⁻¹⁰ of ‖A‖∞ / mean(M) (the scale of

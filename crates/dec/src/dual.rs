@@ -51,6 +51,17 @@ pub trait DualStructure: Send + Sync {
     fn volumes(&self, g: &dyn Geometry) -> Result<Volumes, DecError>;
 }
 
+/// A shared dual structure is one (so a `Arc<dyn DualStructure>` chosen at run time can be
+/// handed to [`Calculus::with_dual`](crate::Calculus::with_dual)).
+impl<T: DualStructure + ?Sized> DualStructure for std::sync::Arc<T> {
+    fn name(&self) -> &str {
+        (**self).name()
+    }
+    fn volumes(&self, g: &dyn Geometry) -> Result<Volumes, DecError> {
+        (**self).volumes(g)
+    }
+}
+
 /// The circumcentric (Voronoi) dual: dual vertices at circumcentres, dual cells of boundary
 /// cells clipped to the complex, **signed** volumes (a circumcentre outside its simplex
 /// contributes negatively, as in PyDEC). On triangle meshes ⋆₁ is the cotangent formula

@@ -10,7 +10,9 @@
 //!   vertices are the input's) — exactly the mass of [`intrinsic_delaunay_laplacian`](crate::intrinsic_delaunay_laplacian).
 //! * **⋆₁, the positive rule on input edges**: `⋆₁(e) = w_e` (the ratio `|⋆e| / |e|`) with
 //!   `w_e` the intrinsic Delaunay cotangent weight `½(cot α + cot β)` of `e` where `e` is still
-//!   an edge of the intrinsic Delaunay triangulation and that weight is positive; elsewhere —
+//!   an edge of the intrinsic Delaunay triangulation and that weight is positive (above
+//!   [`POSITIVE_FRACTION`]` · w̄`, so that rounding on a co-circular pair does not count as
+//!   positive); elsewhere —
 //!   an input edge that was flipped away, a co-circular pair (weight exactly 0, such as the
 //!   diagonals of a regular grid), a boundary edge with an obtuse opposite angle —
 //!   `w_e = δ · w̄` with `w̄` the mean of the positive intrinsic Delaunay weights and `δ` =
@@ -36,6 +38,10 @@ use stokes_complex::{CellShape, SurfaceMesh};
 
 /// The default floor `δ` of the positive ⋆₁ rule, as a fraction of the mean positive weight.
 pub const DEFAULT_FLOOR: f64 = 0.1;
+
+/// An intrinsic weight counts as positive above this fraction of the mean positive weight `w̄`
+/// (co-circular pairs, exactly 0 in exact arithmetic, come out at ±1e-16·w̄).
+pub const POSITIVE_FRACTION: f64 = 1e-6;
 
 /// The intrinsic Delaunay dual of a triangle surface (see the [module documentation](self)
 /// for its three stars). Its [name](DualStructure::name) is `"intrinsic-delaunay"`.
@@ -92,6 +98,51 @@ impl IntrinsicDelaunay {
     /// those of [`IntrinsicTriangulation::delaunay`] (lengths that cannot be realised, the
     /// flip cap).
     pub fn build(&self, g: &dyn Geometry) -> Result<IntrinsicDelaunayStars, DecError> {
+        let (t, input_edge) = self.triangulation(g)?;
+        let mass = t.cotan_matrices()?.mass_circumcentric;
+        let w = t.edge_cotan_weights()?;
+        let positive: Vec<f64> = w.iter().copied().filter(|&x| x > 0.0).collect();
+        let mean = positive.iter().sum::<f64>() / positive.len().max(1) as f64;
+        let floor_value = self.floor * mean;
+        if !(floor_value.is_finite() && floor_value > 0.0) {
+            // no edge has a positive weight: nothing to take a floor from
+            return Err(DecError::InvalidMetric { simplex: 0, dim: 2 });
+        }
+        let mut star1 = vec![0.0; g.num_cells(1)];
+        let mut floored = 0;
+        for (me, &ge) in input_edge.iter().enumerate() {
+            star1[ge] = if t.is_original(me) && w[me] > POSITIVE_FRACTION * mean {
+                w[me]
+            } else {
+                floored += 1;
+                floor_value
+            };
+        }
+        let mut area = vec![0.0; g.num_cells(2)];
+        for (f, a) in area.iter_mut().enumerate() {
+            let es = crate::dual::triangle_edges(g.boundary(2)?, f, "intrinsic-delaunay")?;
+            let l = es.map(|e| g.edge_length(e));
+            *a = triangle::area(l).ok_or(DecError::InvalidMetric { simplex: f, dim: 2 })?;
+        }
+        Ok(IntrinsicDelaunayStars {
+            star0: mass,
+            star1,
+            area,
+            flips: t.num_flips(),
+            floored,
+            mollify_delta: t.mollify_delta(),
+        })
+    }
+
+    /// The intrinsic Delaunay triangulation of `g` (an oriented triangle surface, lengths
+    /// from `g`), and for each of its edge ids the input edge that id started as.
+    ///
+    /// # Errors
+    /// As [`build`](Self::build).
+    pub fn triangulation(
+        &self,
+        g: &dyn Geometry,
+    ) -> Result<(IntrinsicTriangulation, Vec<usize>), DecError> {
         let unsupported = |reason: String| DecError::Unsupported {
             operator: "Hodge star".into(),
             dual: "intrinsic-delaunay".into(),
@@ -137,39 +188,7 @@ impl IntrinsicDelaunay {
         }
         let lengths: Vec<f64> = input_edge.iter().map(|&e| g.edge_length(e)).collect();
         let t = IntrinsicTriangulation::delaunay(&mesh, &lengths, self.mollify)?;
-        let mass = t.cotan_matrices()?.mass_circumcentric;
-        let w = t.edge_cotan_weights()?;
-        let positive: Vec<f64> = w.iter().copied().filter(|&x| x > 0.0).collect();
-        let mean = positive.iter().sum::<f64>() / positive.len().max(1) as f64;
-        let floor_value = self.floor * mean;
-        if !(floor_value.is_finite() && floor_value > 0.0) {
-            // no edge has a positive weight: nothing to take a floor from
-            return Err(DecError::InvalidMetric { simplex: 0, dim: 2 });
-        }
-        let mut star1 = vec![0.0; ne];
-        let mut floored = 0;
-        for (me, &ge) in input_edge.iter().enumerate() {
-            star1[ge] = if t.is_original(me) && w[me] > 0.0 {
-                w[me]
-            } else {
-                floored += 1;
-                floor_value
-            };
-        }
-        let mut area = vec![0.0; nf];
-        for (f, a) in area.iter_mut().enumerate() {
-            let es = crate::dual::triangle_edges(g.boundary(2)?, f, "intrinsic-delaunay")?;
-            let l = es.map(|e| g.edge_length(e));
-            *a = triangle::area(l).ok_or(DecError::InvalidMetric { simplex: f, dim: 2 })?;
-        }
-        Ok(IntrinsicDelaunayStars {
-            star0: mass,
-            star1,
-            area,
-            flips: t.num_flips(),
-            floored,
-            mollify_delta: t.mollify_delta(),
-        })
+        Ok((t, input_edge))
     }
 }
 

@@ -72,18 +72,66 @@ use crate::surfaces::{
 };
 use crate::{PhaseFieldError, SolverStrategy};
 use faer::sparse::{SparseColMat, Triplet};
+use std::sync::Arc;
 use stokes_complex::{Embedded, SurfaceMesh};
 use stokes_dec::solve::DirichletSystem;
-use stokes_dec::{Barycentric, Calculus, Circumcentric, D1, Dim2};
+use stokes_dec::{
+    Barycentric, Calculus, Circumcentric, D1, Dim2, DualStructure, IntrinsicDelaunay,
+};
 
-/// The dual structure (so the Hodge stars) of the AT steps on a mesh.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+/// The dual structure (so the Hodge stars) of the AT steps on a mesh. Any
+/// [`DualStructure`] can be used ([`MeshDual::Custom`]); every dual but the barycentric one is
+/// checked for a positive ⋆₁ on interior edges first.
+#[derive(Clone, Default)]
 pub enum MeshDual {
     /// Barycentric dual: every star positive, on any mesh. The default.
     #[default]
     Barycentric,
     /// Circumcentric dual (Bonneel et al. 2018's): refused where an interior ⋆₁ is not positive.
     Circumcentric,
+    /// The intrinsic Delaunay dual of stokes-dec ([`stokes_dec::IntrinsicDelaunay`]): ⋆₀ of
+    /// the intrinsic Delaunay triangulation, its documented positive ⋆₁ rule on the input's
+    /// edges, the input's ⋆₂.
+    IntrinsicDelaunay,
+    /// Any other dual structure.
+    Custom(Arc<dyn DualStructure>),
+}
+
+impl MeshDual {
+    /// The dual structure itself.
+    pub fn structure(&self) -> Arc<dyn DualStructure> {
+        match self {
+            MeshDual::Barycentric => Arc::new(Barycentric),
+            MeshDual::Circumcentric => Arc::new(Circumcentric),
+            MeshDual::IntrinsicDelaunay => Arc::new(IntrinsicDelaunay::default()),
+            MeshDual::Custom(d) => d.clone(),
+        }
+    }
+
+    /// Its name (`"barycentric"`, `"circumcentric"`, `"intrinsic-delaunay"`, or the custom
+    /// structure's [`DualStructure::name`]).
+    pub fn name(&self) -> String {
+        self.structure().name().to_string()
+    }
+}
+
+impl std::fmt::Debug for MeshDual {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            MeshDual::Custom(d) => write!(f, "Custom({:?})", d.name()),
+            other => write!(f, "{}", other.name()),
+        }
+    }
+}
+
+/// Equal variants; two custom duals are equal when they are the same shared structure.
+impl PartialEq for MeshDual {
+    fn eq(&self, other: &Self) -> bool {
+        match (self, other) {
+            (MeshDual::Custom(a), MeshDual::Custom(b)) => Arc::ptr_eq(a, b),
+            (a, b) => std::mem::discriminant(a) == std::mem::discriminant(b),
+        }
+    }
 }
 
 /// The parameters of the mesh methods; lengths in units of the mean edge length.
@@ -512,50 +560,45 @@ fn at_round(
     let scaled: Vec<[f64; 3]> = x.iter().map(|p| [p[0] / h, p[1] / h, p[2] / h]).collect();
     let emb = Embedded::new(mesh.clone(), scaled)?;
     let data = to_channels(normals);
-    match o.dual {
-        MeshDual::Barycentric => {
-            let calc = Calculus::<_, Dim2>::with_dual(&emb, Barycentric)?;
-            regularize_face_field(
-                &calc,
-                &data,
-                known,
-                o.alpha,
-                schedule,
-                o.solver,
-                start,
-                &mut observer,
-            )
-        }
-        MeshDual::Circumcentric => {
-            let calc = Calculus::<_, Dim2>::with_dual(&emb, Circumcentric)?;
-            let star = calc.star::<D1>()?;
-            let d = star
-                .matrix()
-                .diagonal()
-                .map(<[f64]>::to_vec)
-                .unwrap_or_default();
-            let big = d.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-            for (e, &s) in d.iter().enumerate() {
-                if !mesh.is_boundary_edge(e) && !(s > 1e-9 * big) {
-                    return Err(PhaseFieldError::NonPositiveStar {
-                        dual: "circumcentric".into(),
-                        edge: e,
-                        value: s,
-                    });
-                }
-            }
-            regularize_face_field(
-                &calc,
-                &data,
-                known,
-                o.alpha,
-                schedule,
-                o.solver,
-                start,
-                &mut observer,
-            )
+    let calc = Calculus::<_, Dim2>::with_dual(&emb, o.dual.structure())?;
+    if o.dual != MeshDual::Barycentric {
+        check_positive_star1(mesh, &calc)?;
+    }
+    regularize_face_field(
+        &calc,
+        &data,
+        known,
+        o.alpha,
+        schedule,
+        o.solver,
+        start,
+        &mut observer,
+    )
+}
+
+/// [`PhaseFieldError::NonPositiveStar`] naming the first interior edge whose ⋆₁ is not
+/// positive (below 1e-9 of the largest).
+fn check_positive_star1<G: stokes_dec::Geometry>(
+    mesh: &SurfaceMesh,
+    calc: &Calculus<G, Dim2>,
+) -> Result<(), PhaseFieldError> {
+    let star = calc.star::<D1>()?;
+    let d = star
+        .matrix()
+        .diagonal()
+        .map(<[f64]>::to_vec)
+        .unwrap_or_default();
+    let big = d.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    for (e, &s) in d.iter().enumerate() {
+        if !mesh.is_boundary_edge(e) && !(s > 1e-9 * big) {
+            return Err(PhaseFieldError::NonPositiveStar {
+                dual: calc.dual_name().into(),
+                edge: e,
+                value: s,
+            });
         }
     }
+    Ok(())
 }
 
 /// The shared loop of denoising and inpainting.

@@ -84,7 +84,8 @@ fn on_a_mesh_with_hundreds_of_negative_weights_every_input_edge_is_positive() {
     let positive: Vec<f64> = w.iter().copied().filter(|&x| x > 0.0).collect();
     let floor = DEFAULT_FLOOR * positive.iter().sum::<f64>() / positive.len() as f64;
     for e in 0..mesh.num_edges() {
-        let expected = if idl.triangulation.is_original(e) && w[e] > 0.0 {
+        let mean = floor / DEFAULT_FLOOR;
+        let expected = if idl.triangulation.is_original(e) && w[e] > POSITIVE_FRACTION * mean {
             w[e]
         } else {
             floor
