@@ -61,21 +61,24 @@
 //! assert_eq!(layout.uv().len(), 3 * flat.faces().len());
 //! ```
 
+mod flow;
 mod geometry;
 mod layout;
+mod newton;
 mod ptolemy;
+mod search;
 
 pub use layout::Layout;
 pub use ptolemy::Flip;
 
 use crate::FieldsError;
-use faer::sparse::{Pair, SparseColMat, SymbolicSparseColMat};
-use geometry::lobachevsky;
+use flow::{FLIP_TOL, Flow};
+use newton::Newton;
 use ptolemy::Triangulation;
+use search::{Point, Rule, line_search};
 use std::f64::consts::PI;
 use stokes_complex::{CellComplex, EdgeLengths, NONE, SurfaceMesh};
 use stokes_dec::Intrinsic;
-use stokes_dec::solve::SpdSolver;
 use stokes_dec::triangle::angles_and_cotangents;
 
 /// Which discrete conformal structure the flow uses.
@@ -459,319 +462,6 @@ fn check_mesh(mesh: &SurfaceMesh) -> Result<(), FieldsError> {
     Ok(())
 }
 
-/// The metric of the flow: a triangulation with base lengths and the scheme's parameters.
-struct Flow {
-    tri: Triangulation,
-    scheme: Scheme,
-    /// η per edge (circle packings).
-    eta: Vec<f64>,
-    /// Θ̄ per vertex.
-    theta_target: Vec<f64>,
-    free: Vec<bool>,
-}
-
-/// Angle sums, energy and optionally the per-face Jacobian blocks at some `u`.
-struct Eval {
-    /// Σ of corner angles per vertex.
-    theta: Vec<f64>,
-    /// The closed-form energy (Yamabe) and the sum of the absolute values of its terms.
-    energy: f64,
-    energy_scale: f64,
-}
-
-const FLIP_TOL: f64 = 1e-12;
-
-impl Flow {
-    fn face_lengths(&self, f: usize, u: &[f64]) -> [f64; 3] {
-        let t = &self.tri;
-        match self.scheme {
-            Scheme::Yamabe => [0, 1, 2].map(|c| (0.5 * t.lambda(3 * f + c, u)).exp()),
-            _ => [0, 1, 2].map(|c| {
-                let h = 3 * f + c;
-                let (ri, rj) = (u[t.vert[h] as usize].exp(), u[t.head(h) as usize].exp());
-                let eta = self.eta[t.edge[h] as usize];
-                (ri * ri + rj * rj + 2.0 * ri * rj * eta).sqrt()
-            }),
-        }
-    }
-
-    /// Angle sums (and the Yamabe energy) at `u`; `Err(face)` at the first face violating
-    /// the triangle inequality.
-    fn eval(&self, u: &[f64]) -> Result<Eval, (usize, [f64; 3])> {
-        let t = &self.tri;
-        let mut theta = vec![0.0; t.n_vertices];
-        let mut energy = 0.0;
-        let mut scale = 0.0;
-        for f in 0..t.num_faces() {
-            let l = self.face_lengths(f, u);
-            let Some((a, _)) = angles_and_cotangents(l) else {
-                return Err((f, l));
-            };
-            for c in 0..3 {
-                theta[t.vert[3 * f + c] as usize] += a[(c + 1) % 3];
-            }
-            if self.scheme == Scheme::Yamabe {
-                for c in 0..3 {
-                    let lam = t.lambda(3 * f + c, u);
-                    let term1 = (a[c] - 0.5 * PI) * lam;
-                    let term2 = 2.0 * lobachevsky(a[c]);
-                    energy += term1 + term2;
-                    scale += term1.abs() + term2.abs();
-                }
-            }
-        }
-        if self.scheme == Scheme::Yamabe {
-            for (v, &tt) in self.theta_target.iter().enumerate() {
-                if self.free[v] {
-                    energy += tt * u[v];
-                    scale += (tt * u[v]).abs();
-                }
-            }
-        }
-        Ok(Eval {
-            theta,
-            energy,
-            energy_scale: scale,
-        })
-    }
-
-    /// The gradient `K − K̄ = Θ̄ − Θ` at the free vertices (0 at fixed ones).
-    fn gradient(&self, e: &Eval) -> Vec<f64> {
-        (0..self.tri.n_vertices)
-            .map(|v| {
-                if self.free[v] {
-                    self.theta_target[v] - e.theta[v]
-                } else {
-                    0.0
-                }
-            })
-            .collect()
-    }
-
-    /// `J[a][b] = ∂θ_a/∂u_b` of face `f` (corner angles by corner), or `None` if degenerate.
-    fn face_jacobian(&self, f: usize, u: &[f64]) -> Option<[[f64; 3]; 3]> {
-        let l = self.face_lengths(f, u);
-        let (a, cot) = angles_and_cotangents(l)?;
-        let corner_cot = [cot[1], cot[2], cot[0]];
-        let mut j = [[0.0; 3]; 3];
-        match self.scheme {
-            Scheme::Yamabe => {
-                for x in 0..3 {
-                    for y in 0..3 {
-                        j[x][y] = if x == y {
-                            -0.5 * (corner_cot[(x + 1) % 3] + corner_cot[(x + 2) % 3])
-                        } else {
-                            0.5 * corner_cot[3 - x - y]
-                        };
-                    }
-                }
-            }
-            _ => {
-                // ∂θ_x/∂ℓ_e: e opposite x: ℓ_e/(2A); else −ℓ_opp(x) cos θ_k /(2A), k the corner
-                // opposite neither; ∂ℓ_e/∂u_p = (r_p² + r_p r_q η)/ℓ_e at its endpoints p, q
-                let corner_angle = [a[1], a[2], a[0]];
-                let area = 0.5 * l[0] * l[2] * corner_angle[0].sin();
-                let t = &self.tri;
-                let r: [f64; 3] = [0, 1, 2].map(|c| u[t.vert[3 * f + c] as usize].exp());
-                let mut dtdl = [[0.0; 3]; 3]; // [corner][half-edge]
-                for x in 0..3 {
-                    let opp = (x + 1) % 3; // half-edge opposite corner x
-                    for e in 0..3 {
-                        dtdl[x][e] = if e == opp {
-                            l[opp] / (2.0 * area)
-                        } else {
-                            // half-edge e is opposite corner (e + 2) % 3 =: y; k = the third
-                            let y = (e + 2) % 3;
-                            let k = 3 - x - y;
-                            -l[opp] * corner_angle[k].cos() / (2.0 * area)
-                        };
-                    }
-                }
-                let mut dldu = [[0.0; 3]; 3]; // [half-edge][corner]
-                for e in 0..3 {
-                    let (p, q) = (e, (e + 1) % 3);
-                    let eta = self.eta[t.edge[3 * f + e] as usize];
-                    dldu[e][p] = (r[p] * r[p] + r[p] * r[q] * eta) / l[e];
-                    dldu[e][q] = (r[q] * r[q] + r[p] * r[q] * eta) / l[e];
-                }
-                for x in 0..3 {
-                    for y in 0..3 {
-                        j[x][y] = (0..3).map(|e| dtdl[x][e] * dldu[e][y]).sum();
-                    }
-                }
-            }
-        }
-        Some(j)
-    }
-}
-
-/// The Newton system: the lower-triangle pattern of H over the free vertices, the CSC slot of
-/// every (face, corner, corner) contribution, and the factorisation; the pattern and the
-/// symbolic analysis are rebuilt only when the triangulation changed (a flip), else the
-/// values are refilled in place and refactorised without allocation.
-struct Newton {
-    index: Vec<usize>,
-    n_free: usize,
-    built_for: Option<usize>,
-    /// For face f and corners (x, y) with both vertices free and row ≥ column: the CSC slot,
-    /// in the order the contributions are generated.
-    slots: Vec<usize>,
-    values: Vec<f64>,
-    solver: Option<SpdSolver>,
-    rhs: Vec<f64>,
-}
-
-impl Newton {
-    fn new(free: &[bool]) -> Self {
-        let mut index = vec![usize::MAX; free.len()];
-        let mut n = 0;
-        for (v, &f) in free.iter().enumerate() {
-            if f {
-                index[v] = n;
-                n += 1;
-            }
-        }
-        Newton {
-            index,
-            n_free: n,
-            built_for: None,
-            slots: Vec::new(),
-            values: Vec::new(),
-            solver: None,
-            rhs: Vec::new(),
-        }
-    }
-
-    /// Calls `visit(x, y, row, col)` for every contribution of face `f` to the lower triangle.
-    #[inline]
-    fn contributions(
-        &self,
-        t: &Triangulation,
-        f: usize,
-        mut visit: impl FnMut(usize, usize, usize, usize),
-    ) {
-        let idx = [0, 1, 2].map(|c| self.index[t.vert[3 * f + c] as usize]);
-        for x in 0..3 {
-            if idx[x] == usize::MAX {
-                continue;
-            }
-            for y in 0..3 {
-                if idx[y] != usize::MAX && idx[x] >= idx[y] {
-                    visit(x, y, idx[x], idx[y]);
-                }
-            }
-        }
-    }
-
-    /// Builds the pattern (lower triangle, row ≥ column) and the slot map.
-    fn build_pattern(
-        &mut self,
-        t: &Triangulation,
-    ) -> Result<SparseColMat<usize, f64>, FieldsError> {
-        let nf = t.num_faces();
-        let mut pairs = Vec::with_capacity(6 * nf);
-        for f in 0..nf {
-            self.contributions(t, f, |_, _, r, c| pairs.push(Pair::new(r, c)));
-        }
-        let (sym, _) = SymbolicSparseColMat::try_new_from_indices(self.n_free, self.n_free, &pairs)
-            .map_err(|e| stokes_dec::DecError::LinearAlgebra(format!("{e:?}")))?;
-        let (cp, ri) = (sym.col_ptr(), sym.row_idx());
-        self.slots = pairs
-            .iter()
-            .map(|p| {
-                let (r, c) = (p.row, p.col);
-                let col = &ri[cp[c]..cp[c + 1]];
-                cp[c] + col.partition_point(|&x| x < r)
-            })
-            .collect();
-        let nnz = ri.len();
-        Ok(SparseColMat::new(sym, vec![0.0; nnz]))
-    }
-
-    /// Solves `H δ = −g` at `u`; returns δ on all vertices (0 at fixed ones).
-    fn step(
-        &mut self,
-        flow: &Flow,
-        u: &[f64],
-        g: &[f64],
-        n_flips: usize,
-        iteration: usize,
-    ) -> Result<Vec<f64>, FieldsError> {
-        let t = &flow.tri;
-        let nf = t.num_faces();
-        let mut fresh = None;
-        if self.built_for != Some(n_flips) || self.solver.is_none() {
-            fresh = Some(self.build_pattern(t)?);
-            self.built_for = Some(n_flips);
-            self.solver = None;
-        }
-        let nnz = match &fresh {
-            Some(a) => a.val().len(),
-            None => self.values.len(),
-        };
-        let mut values = std::mem::take(&mut self.values);
-        values.clear();
-        values.resize(nnz, 0.0);
-        let mut k = 0;
-        for f in 0..nf {
-            let Some(j) = flow.face_jacobian(f, u) else {
-                let l = flow.face_lengths(f, u);
-                return Err(FieldsError::RicciTriangleInequality {
-                    iteration,
-                    face: f,
-                    lengths: l,
-                });
-            };
-            let slots = &self.slots;
-            self.contributions(t, f, |x, y, _, _| {
-                // H = ∂K/∂u = −∂Θ/∂u, symmetrised
-                values[slots[k]] -= 0.5 * (j[x][y] + j[y][x]);
-                k += 1;
-            });
-        }
-        match fresh {
-            Some(mut a) => {
-                a.val_mut().copy_from_slice(&values);
-                self.solver = Some(SpdSolver::new(&a)?);
-            }
-            None => {
-                if let Some(s) = &mut self.solver {
-                    s.refactor_values(&values)?;
-                }
-            }
-        }
-        self.values = values;
-        self.rhs.clear();
-        self.rhs.extend(
-            (0..u.len())
-                .filter(|&v| self.index[v] != usize::MAX)
-                .map(|v| -g[v]),
-        );
-        if let Some(s) = &mut self.solver {
-            s.solve_in_place(&mut self.rhs)?;
-        }
-        let mut delta = vec![0.0; u.len()];
-        for v in 0..u.len() {
-            if self.index[v] != usize::MAX {
-                delta[v] = self.rhs[self.index[v]];
-            }
-        }
-        Ok(delta)
-    }
-}
-
-/// 8-point Gauss–Legendre nodes and weights on [0, 1].
-const GAUSS8: [(f64, f64); 8] = [
-    (0.019855071751231856, 0.05061426814518813),
-    (0.10166676129318664, 0.11119051722668724),
-    (0.2372337950418355, 0.15685332293894363),
-    (0.4082826787521751, 0.181341891689181),
-    (0.591717321247825, 0.181341891689181),
-    (0.7627662049581645, 0.15685332293894363),
-    (0.8983332387068134, 0.11119051722668724),
-    (0.9801449282487682, 0.05061426814518813),
-];
-
 /// Ricci flow of `mesh` with input lengths `lengths` to the curvatures of `cones` (0
 /// elsewhere): Newton's method on the convex energy of the chosen [`Scheme`] (see the module
 /// documentation), calling `observer` once per iteration with the curvature error, energy,
@@ -794,42 +484,11 @@ pub fn ricci_flow(
     options: &RicciOptions,
     mut observer: impl FnMut(&RicciEvent),
 ) -> Result<FlatMetric, FieldsError> {
-    if !(options.tolerance.is_finite() && options.tolerance > 0.0) {
-        return Err(FieldsError::FieldInvalidParameter {
-            name: "tolerance",
-            value: options.tolerance.to_string(),
-            reason: "must be positive and finite",
-        });
-    }
-    if !(options.armijo > 0.0 && options.armijo < 1.0) {
-        return Err(FieldsError::FieldInvalidParameter {
-            name: "armijo",
-            value: options.armijo.to_string(),
-            reason: "must lie in (0, 1)",
-        });
-    }
-    if lengths.as_slice().len() != mesh.num_edges() {
-        return Err(FieldsError::FieldLengthMismatch {
-            what: "edge lengths",
-            expected: mesh.num_edges(),
-            got: lengths.as_slice().len(),
-        });
-    }
+    validate(mesh, lengths, options)?;
     let target = target_curvature(mesh, cones, options.boundary)?;
     let n = mesh.num_vertices();
-    let used = used_vertices(mesh);
     let boundary_vertex: Vec<bool> = (0..n).map(|v| mesh.is_boundary_vertex(v)).collect();
-    let mut free: Vec<bool> = (0..n)
-        .map(|v| {
-            used[v]
-                && (!boundary_vertex[v] || options.boundary == BoundaryCondition::GeodesicCurvature)
-        })
-        .collect();
-    if (0..n).all(|v| free[v] || !used[v]) {
-        if let Some(v) = (0..n).find(|&v| used[v]) {
-            free[v] = false; // pin: removes the constant kernel
-        }
-    }
+    let free = free_vertices(mesh, &boundary_vertex, options.boundary);
     let theta_target: Vec<f64> = (0..n)
         .map(|v| {
             if boundary_vertex[v] {
@@ -840,77 +499,24 @@ pub fn ricci_flow(
         })
         .collect();
     let l = lengths.as_slice();
-    // input metric check
-    for f in 0..mesh.num_faces() {
-        let fl = [0, 1, 2].map(|c| l[mesh.edge(3 * f + c)]);
-        if angles_and_cotangents(fl).is_none() {
-            return Err(FieldsError::RicciTriangleInequality {
-                iteration: 0,
-                face: f,
-                lengths: fl,
-            });
-        }
-    }
-    let tri = Triangulation::new(mesh, l);
-    let mut u0 = vec![0.0; n];
-    let mut eta = Vec::new();
-    match options.scheme {
-        Scheme::Yamabe => {}
-        Scheme::Tangential => {
-            // r_i = mean over the faces at i of the incircle tangent length s − ℓ_opp
-            let mut sum = vec![0.0; n];
-            let mut cnt = vec![0usize; n];
-            for f in 0..mesh.num_faces() {
-                let fl = [0, 1, 2].map(|c| l[mesh.edge(3 * f + c)]);
-                let s = 0.5 * (fl[0] + fl[1] + fl[2]);
-                for c in 0..3 {
-                    let v = mesh.origin(3 * f + c) as usize;
-                    sum[v] += s - fl[(c + 1) % 3];
-                    cnt[v] += 1;
-                }
-            }
-            for v in 0..n {
-                if cnt[v] > 0 {
-                    u0[v] = (sum[v] / cnt[v] as f64).ln();
-                }
-            }
-            eta = vec![1.0; mesh.num_edges()];
-        }
-        Scheme::Inversive => {
-            let mut rmin = vec![f64::INFINITY; n];
-            for (e, &le) in l.iter().enumerate() {
-                for v in mesh.edge_vertices(e) {
-                    rmin[v as usize] = rmin[v as usize].min(le / 3.0);
-                }
-            }
-            for v in 0..n {
-                if rmin[v].is_finite() {
-                    u0[v] = rmin[v].ln();
-                }
-            }
-            eta = (0..mesh.num_edges())
-                .map(|e| {
-                    let [a, b] = mesh.edge_vertices(e);
-                    let (ra, rb) = (rmin[a as usize], rmin[b as usize]);
-                    (l[e] * l[e] - ra * ra - rb * rb) / (2.0 * ra * rb)
-                })
-                .collect();
-        }
-    }
-    let do_flips = options.flips && options.scheme == Scheme::Yamabe;
+    let (u0, eta) = initial_factors(mesh, l, options.scheme);
     let mut flow = Flow {
-        tri,
+        tri: Triangulation::new(mesh, l),
         scheme: options.scheme,
         eta,
         theta_target,
         free: free.clone(),
     };
-    let flip_limit = 50 * mesh.num_edges() + 1000;
+    let rule = Rule {
+        armijo: options.armijo,
+        flips: options.flips && options.scheme == Scheme::Yamabe,
+        flip_limit: 50 * mesh.num_edges() + 1000,
+    };
     let mut flip_log: Vec<Flip> = Vec::new();
     let mut u = u0.clone();
-    if do_flips {
+    if rule.flips {
         flow.tri
-            .make_delaunay(&u, FLIP_TOL, flip_limit, &mut flip_log)
+            .make_delaunay(&u, FLIP_TOL, rule.flip_limit, &mut flip_log)
             .map_err(|limit| FieldsError::RicciFlipLimit { limit })?;
     }
     let mut newton = Newton::new(&free);
@@ -958,75 +564,21 @@ pub fn ricci_flow(
         }
         let delta = newton.step(&flow, &u, &g, flip_log.len(), iteration)?;
         let gd: f64 = g.iter().zip(&delta).map(|(a, b)| a * b).sum();
-        let mut t = 1.0;
-        let mut last_bad: Option<(usize, [f64; 3])> = None;
-        let accepted = loop {
-            if t < 1e-12 {
-                break None;
-            }
-            let ut: Vec<f64> = u.iter().zip(&delta).map(|(a, d)| a + t * d).collect();
-            if do_flips {
-                flow.tri
-                    .make_delaunay(&ut, FLIP_TOL, flip_limit, &mut flip_log)
-                    .map_err(|limit| FieldsError::RicciFlipLimit { limit })?;
-            }
-            let trial = match options.scheme {
-                Scheme::Yamabe => flow.eval(&ut).map(|e| {
-                    let slack = 1e-13 * (e.energy_scale + ev.energy_scale);
-                    let en = e.energy;
-                    (e, en, slack)
-                }),
-                _ => {
-                    // ∫₀ᵗ ∇E(u + sδ)·δ ds by Gauss–Legendre
-                    let mut integral = 0.0;
-                    let mut bad = None;
-                    for &(s, w) in &GAUSS8 {
-                        let us: Vec<f64> =
-                            u.iter().zip(&delta).map(|(a, d)| a + s * t * d).collect();
-                        match flow.eval(&us) {
-                            Ok(es) => {
-                                let gs = flow.gradient(&es);
-                                integral +=
-                                    w * t * gs.iter().zip(&delta).map(|(a, b)| a * b).sum::<f64>();
-                            }
-                            Err(b) => {
-                                bad = Some(b);
-                                break;
-                            }
-                        }
-                    }
-                    match bad {
-                        Some(b) => Err(b),
-                        None => flow.eval(&ut).map(|e| {
-                            let slack = 1e-13 * (energy.abs() + integral.abs());
-                            (e, energy + integral, slack)
-                        }),
-                    }
-                }
-            };
-            match trial {
-                Err(b) => {
-                    last_bad = Some(b);
-                    t *= 0.5;
-                }
-                Ok((e, en, slack)) => {
-                    if en <= energy + options.armijo * t * gd + slack {
-                        break Some((e, en, ut));
-                    }
-                    t *= 0.5;
-                }
-            }
+        let at = Point {
+            u: &u,
+            eval: &ev,
+            energy,
         };
-        match accepted {
-            Some((e, en, ut)) => {
-                ev = e;
-                energy = en;
-                u = ut;
-                step = t;
+        match line_search(&mut flow, &at, &delta, gd, &rule, &mut flip_log)? {
+            Ok(accepted) => {
+                ev = accepted.eval;
+                energy = accepted.energy;
+                u = accepted.u;
+                step = accepted.step;
                 iteration += 1;
-                blocked = last_bad.map(|(face, _)| face);
+                blocked = accepted.blocked.map(|(face, _)| face);
             }
-            None => {
+            Err((t, last_bad)) => {
                 return Err(match last_bad {
                     Some((face, lengths)) => FieldsError::RicciTriangleInequality {
                         iteration,
@@ -1042,39 +594,169 @@ pub fn ricci_flow(
             }
         }
     }
-    // the final metric
-    let t = &flow.tri;
-    let nf = t.num_faces();
-    let faces: Vec<[u32; 3]> = (0..nf)
-        .map(|f| [t.vert[3 * f], t.vert[3 * f + 1], t.vert[3 * f + 2]])
-        .collect();
-    let mut lengths_out = vec![0.0; t.num_edges()];
-    for f in 0..nf {
-        let fl = flow.face_lengths(f, &u);
-        for c in 0..3 {
-            lengths_out[t.edge[3 * f + c] as usize] = fl[c];
-        }
-    }
     let err = flow
         .gradient(&ev)
         .iter()
         .fold(0.0f64, |m, x| m.max(x.abs()));
     let uf: Vec<f64> = u.iter().zip(&u0).map(|(a, b)| a - b).collect();
-    Ok(FlatMetric {
-        n_vertices: n,
+    Ok(flat_metric(
+        &flow,
+        &u,
+        FlatMetric {
+            n_vertices: n,
+            faces: Vec::new(),
+            twin: Vec::new(),
+            halfedge_edge: Vec::new(),
+            lengths: Vec::new(),
+            u: uf,
+            target,
+            boundary_vertex,
+            flips: flip_log,
+            iterations: iteration,
+            max_error: err,
+            energy,
+            scheme: options.scheme,
+        },
+    ))
+}
+
+/// The options, the number of lengths and the input metric (every face Euclidean).
+fn validate(
+    mesh: &SurfaceMesh,
+    lengths: &EdgeLengths,
+    options: &RicciOptions,
+) -> Result<(), FieldsError> {
+    if !(options.tolerance.is_finite() && options.tolerance > 0.0) {
+        return Err(FieldsError::FieldInvalidParameter {
+            name: "tolerance",
+            value: options.tolerance.to_string(),
+            reason: "must be positive and finite",
+        });
+    }
+    if !(options.armijo > 0.0 && options.armijo < 1.0) {
+        return Err(FieldsError::FieldInvalidParameter {
+            name: "armijo",
+            value: options.armijo.to_string(),
+            reason: "must lie in (0, 1)",
+        });
+    }
+    if lengths.as_slice().len() != mesh.num_edges() {
+        return Err(FieldsError::FieldLengthMismatch {
+            what: "edge lengths",
+            expected: mesh.num_edges(),
+            got: lengths.as_slice().len(),
+        });
+    }
+    let l = lengths.as_slice();
+    for f in 0..mesh.num_faces() {
+        let fl = [0, 1, 2].map(|c| l[mesh.edge(3 * f + c)]);
+        if stokes_dec::triangle::area(fl).is_none() {
+            return Err(FieldsError::RicciTriangleInequality {
+                iteration: 0,
+                face: f,
+                lengths: fl,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// The vertices whose conformal factor moves: the used ones, boundary vertices only with the
+/// geodesic-curvature condition; one pinned if that leaves every vertex free (the constant
+/// kernel).
+fn free_vertices(
+    mesh: &SurfaceMesh,
+    boundary_vertex: &[bool],
+    boundary: BoundaryCondition,
+) -> Vec<bool> {
+    let n = mesh.num_vertices();
+    let used = used_vertices(mesh);
+    let mut free: Vec<bool> = (0..n)
+        .map(|v| {
+            used[v] && (!boundary_vertex[v] || boundary == BoundaryCondition::GeodesicCurvature)
+        })
+        .collect();
+    if (0..n).all(|v| free[v] || !used[v]) {
+        if let Some(v) = (0..n).find(|&v| used[v]) {
+            free[v] = false; // pin: removes the constant kernel
+        }
+    }
+    free
+}
+
+/// The starting conformal factors u₀ and the η of each edge for the circle-packing schemes
+/// (Yamabe: u₀ = 0 and no η).
+fn initial_factors(mesh: &SurfaceMesh, l: &[f64], scheme: Scheme) -> (Vec<f64>, Vec<f64>) {
+    let n = mesh.num_vertices();
+    let mut u0 = vec![0.0; n];
+    let mut eta = Vec::new();
+    match scheme {
+        Scheme::Yamabe => {}
+        Scheme::Tangential => {
+            // r_i = mean over the faces at i of the incircle tangent length s − ℓ_opp
+            let mut sum = vec![0.0; n];
+            let mut cnt = vec![0usize; n];
+            for f in 0..mesh.num_faces() {
+                let fl = [0, 1, 2].map(|c| l[mesh.edge(3 * f + c)]);
+                let s = 0.5 * (fl[0] + fl[1] + fl[2]);
+                for c in 0..3 {
+                    let v = mesh.origin(3 * f + c) as usize;
+                    sum[v] += s - fl[(c + 1) % 3];
+                    cnt[v] += 1;
+                }
+            }
+            for v in 0..n {
+                if cnt[v] > 0 {
+                    u0[v] = (sum[v] / cnt[v] as f64).ln();
+                }
+            }
+            eta = vec![1.0; mesh.num_edges()];
+        }
+        Scheme::Inversive => {
+            let mut rmin = vec![f64::INFINITY; n];
+            for (e, &le) in l.iter().enumerate() {
+                for v in mesh.edge_vertices(e) {
+                    rmin[v as usize] = rmin[v as usize].min(le / 3.0);
+                }
+            }
+            for v in 0..n {
+                if rmin[v].is_finite() {
+                    u0[v] = rmin[v].ln();
+                }
+            }
+            eta = (0..mesh.num_edges())
+                .map(|e| {
+                    let [a, b] = mesh.edge_vertices(e);
+                    let (ra, rb) = (rmin[a as usize], rmin[b as usize]);
+                    (l[e] * l[e] - ra * ra - rb * rb) / (2.0 * ra * rb)
+                })
+                .collect();
+        }
+    }
+    (u0, eta)
+}
+
+/// `metric` with the final triangulation of the flow and its lengths at `u` filled in.
+fn flat_metric(flow: &Flow, u: &[f64], metric: FlatMetric) -> FlatMetric {
+    let t = &flow.tri;
+    let nf = t.num_faces();
+    let faces: Vec<[u32; 3]> = (0..nf)
+        .map(|f| [t.vert[3 * f], t.vert[3 * f + 1], t.vert[3 * f + 2]])
+        .collect();
+    let mut lengths = vec![0.0; t.num_edges()];
+    for f in 0..nf {
+        let fl = flow.face_lengths(f, u);
+        for c in 0..3 {
+            lengths[t.edge[3 * f + c] as usize] = fl[c];
+        }
+    }
+    FlatMetric {
         faces,
         twin: t.twin.clone(),
         halfedge_edge: t.edge.clone(),
-        lengths: lengths_out,
-        u: uf,
-        target,
-        boundary_vertex,
-        flips: flip_log,
-        iterations: iteration,
-        max_error: err,
-        energy,
-        scheme: options.scheme,
-    })
+        lengths,
+        ..metric
+    }
 }
 
 /// The edge endpoints of the current triangulation (for tests of the flip bookkeeping).
@@ -1085,6 +767,7 @@ fn endpoints(t: &Triangulation) -> Vec<[u32; 2]> {
 
 #[cfg(test)]
 mod tests {
+    use super::search::GAUSS8;
     use super::*;
     use stokes_complex::generators;
 
