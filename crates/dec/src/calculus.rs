@@ -325,6 +325,15 @@ impl<G: Geometry, N: Dimension> Calculus<G, N> {
         })
     }
 
+    /// d₀ᵀ ⋆₁ d₀ by sparse products: the slow, obvious route, kept as the oracle of the edge
+    /// assembly in [`laplacian`](Self::laplacian).
+    pub(crate) fn laplacian_by_composition(&self) -> Result<Matrix, DecError> {
+        let d0 = self.d_matrix(0)?;
+        d0.transpose()?
+            .compose(&*self.star_matrix(1)?)?
+            .compose(&d0)
+    }
+
     /// M01 = ½|d₀|.
     pub(crate) fn m01_matrix(&self) -> Result<Arc<Matrix>, DecError> {
         self.cached(Key::M01, || {
@@ -444,7 +453,9 @@ impl<G: Geometry, N: Dimension> Calculus<G, N> {
 
     /// The bare cotangent Laplacian L = d₀ᵀ ⋆₁ d₀ (the stiffness matrix: no ⋆₀⁻¹, no
     /// boundary condition; positive semidefinite; libigl's cotmatrix is −L). It maps primal
-    /// 0-forms to dual n-forms (integrated values per dual cell).
+    /// 0-forms to dual n-forms (integrated values per dual cell). Assembled from the edges
+    /// and ⋆₁ in `O(#edges)` by [`crate::cotan::laplacian_from_edge_weights`] (the product
+    /// d₀ᵀ⋆₁d₀ is its oracle test), for every dual and complex.
     ///
     /// # Errors
     /// As [`star`](Self::star).
@@ -454,11 +465,24 @@ impl<G: Geometry, N: Dimension> Calculus<G, N> {
     where
         D0: InDim<N>,
     {
-        let d0 = self.d_matrix(0)?;
         let m = self.cached(Key::Laplacian(usize::MAX), || {
-            d0.transpose()?
-                .compose(&*self.star_matrix(1)?)?
-                .compose(&d0)
+            let star1 = self.star_matrix(1)?;
+            let Matrix::Diagonal(w) = &*star1 else {
+                return self.laplacian_by_composition();
+            };
+            let b1 = self.geometry.boundary(1)?;
+            let edges: Vec<[u32; 2]> = (0..b1.ncols())
+                .map(|e| {
+                    let mut it = b1.column(e).map(|(v, _)| v as u32);
+                    let a = it.next().unwrap_or(0);
+                    [a, it.next().unwrap_or(a)]
+                })
+                .collect();
+            Ok(Matrix::Sparse(crate::cotan::laplacian_from_edge_weights(
+                self.num_cells(0),
+                &edges,
+                w,
+            )?))
         })?;
         Ok(self.typed(m))
     }
@@ -652,3 +676,6 @@ pub type N0Complement<N> = <D0 as InDim<N>>::Complement;
 fn poisoned<T>(_: T) -> DecError {
     DecError::LinearAlgebra("operator cache lock poisoned".into())
 }
+
+#[cfg(test)]
+mod tests;

@@ -68,61 +68,6 @@ pub(crate) fn apply_transpose(a: &Matrix, x: &[f64]) -> Vec<f64> {
     }
 }
 
-/// The bare Laplacian L = d₀ᵀ⋆₁d₀ assembled column by column from the vertex–edge adjacency
-/// (d₀ in compressed columns: the edges at each vertex) and the endpoints of each edge (∂₁):
-/// L[v][v] = Σ_{e ∋ v} ⋆₁(e), L[u][v] = −Σ_{e = [u, v]} ⋆₁(e). O(Σ deg log deg), no global
-/// sort and no sparse product (the same matrix as [`Calculus::laplacian`], faster).
-fn laplacian_from_edges<C: CellComplex + ?Sized>(
-    c: &C,
-    d0: &Matrix,
-    star1: &[f64],
-) -> Result<SparseColMat<usize, f64>, TopologyError> {
-    let Matrix::Sparse(d0) = d0 else {
-        return Err(TopologyError::Hodge {
-            what: "Laplacian",
-            reason: "d₀ is not stored as a sparse matrix".into(),
-        });
-    };
-    let b1 = c.boundary(1)?;
-    let n0 = d0.ncols();
-    let (cp, ri) = (d0.symbolic().col_ptr(), d0.symbolic().row_idx());
-    let mut col_ptr = Vec::with_capacity(n0 + 1);
-    let mut rows: Vec<usize> = Vec::with_capacity(cp[n0] + n0);
-    let mut vals: Vec<f64> = Vec::with_capacity(cp[n0] + n0);
-    let mut col: Vec<(usize, f64)> = Vec::new();
-    col_ptr.push(0);
-    for v in 0..n0 {
-        col.clear();
-        let mut diag = 0.0;
-        for &e in &ri[cp[v]..cp[v + 1]] {
-            let w = star1[e];
-            diag += w;
-            for (u, _) in b1.column(e) {
-                if u != v {
-                    col.push((u, -w));
-                }
-            }
-        }
-        col.push((v, diag));
-        col.sort_unstable_by_key(|x| x.0);
-        let mut last = usize::MAX;
-        for &(u, w) in &col {
-            if u == last {
-                if let Some(x) = vals.last_mut() {
-                    *x += w;
-                }
-            } else {
-                rows.push(u);
-                vals.push(w);
-                last = u;
-            }
-        }
-        col_ptr.push(rows.len());
-    }
-    let sym = faer::sparse::SymbolicSparseColMat::new_checked(n0, n0, col_ptr, None, rows);
-    Ok(SparseColMat::new(sym, vals))
-}
-
 /// The diagonal of a named diagonal operator (a Hodge star).
 fn diagonal_of<G: Geometry, N: Dimension>(
     calc: &Calculus<G, N>,
@@ -179,7 +124,12 @@ where
     pub fn new(calc: &'c Calculus<G, N>) -> Result<Self, TopologyError> {
         let d0 = calc.operator_by_name("d0")?.matrix;
         let star1 = diagonal_of(calc, "star1")?;
-        let l = laplacian_from_edges(calc.geometry(), &d0, &star1)?;
+        let Matrix::Sparse(l) = calc.laplacian()?.matrix().clone() else {
+            return Err(TopologyError::Hodge {
+                what: "Laplacian",
+                reason: "d₀ᵀ⋆₁d₀ is not stored as a sparse matrix".into(),
+            });
+        };
         let comps = calc.geometry().connected_components();
         let mut pins = vec![usize::MAX; comps.count];
         for (v, &c) in comps.vertex_component.iter().enumerate() {
@@ -725,36 +675,8 @@ pub(crate) fn inner_w(a: &[f64], w: &[f64], b: &[f64]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use stokes_complex::{CubicalComplex, generators};
-    use stokes_dec::{Dim2, Dim3};
-
-    fn dense(a: &SparseColMat<usize, f64>) -> Vec<Vec<f64>> {
-        let mut m = vec![vec![0.0; a.ncols()]; a.nrows()];
-        for j in 0..a.ncols() {
-            let r = a.symbolic().col_range(j);
-            for (&i, &v) in a.symbolic().row_idx()[r.clone()].iter().zip(&a.val()[r]) {
-                m[i][j] += v;
-            }
-        }
-        m
-    }
-
-    fn check<G: Geometry, N: Dimension>(calc: &Calculus<G, N>)
-    where
-        D0: InDim<N>,
-        D1: InDim<N>,
-    {
-        let d0 = calc.operator_by_name("d0").unwrap().matrix;
-        let star1 = diagonal_of(calc, "star1").unwrap();
-        let fast = dense(&laplacian_from_edges(calc.geometry(), &d0, &star1).unwrap());
-        let slow = calc.laplacian().unwrap().matrix().to_dense();
-        assert_eq!(fast.len(), slow.len());
-        for (a, b) in fast.iter().zip(&slow) {
-            for (x, y) in a.iter().zip(b) {
-                assert!((x - y).abs() < 1e-12 * (1.0 + y.abs()), "{x} vs {y}");
-            }
-        }
-    }
+    use stokes_complex::generators;
+    use stokes_dec::Dim2;
 
     /// The barycentric dual with its ⋆₀ (the dual volumes of vertices) changed by `edit`.
     struct EditedStar0(fn(&mut Option<Vec<f64>>));
@@ -816,12 +738,5 @@ mod tests {
             ExactSolver::new(&calc),
             Err(TopologyError::Dec(DecError::Unsupported { .. }))
         ));
-    }
-
-    #[test]
-    fn laplacian_from_edges_is_the_calculus_laplacian() {
-        check(&Calculus::<_, Dim2>::new(generators::annulus(0.5, 1.0, 3, 12).unwrap()).unwrap());
-        check(&Calculus::<_, Dim2>::new(CubicalComplex::grid(&[4, 3], 0.5).unwrap()).unwrap());
-        check(&Calculus::<_, Dim3>::new(generators::cube_tetrahedra(2, 1.0).unwrap()).unwrap());
     }
 }
