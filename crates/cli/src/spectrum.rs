@@ -12,7 +12,7 @@ use stokes_complex::{Embedded, Image, PolygonComplex};
 use stokes_dec::spectrum::{EigenOptions, EigenPairs, MassMatrix, smallest_eigenpairs};
 use stokes_dec::{
     Barycentric, Calculus, Circumcentric, D0, D1, DecError, Dim2, Dim3, Dimension, Form, Geometry,
-    Hot, InDim, IntrinsicDelaunay, MixedVoronoi, Primal,
+    Hot, InDim, IntrinsicDelaunay, MixedVoronoi, PerDegree, Primal,
 };
 
 /// Arguments of `stokes spectrum`.
@@ -213,15 +213,12 @@ where
             }
             Some(DualChoice::Weighted) => return Err(weighted_unsupported()),
             choice => {
-                let circ = Calculus::<_, N>::with_dual(&g, Circumcentric)?;
-                let mixed = Calculus::<_, N>::with_dual(&g, MixedVoronoi)?;
-                match mixed.star::<D0>() {
-                    Ok(s) => (
-                        circ.hodge_pencil::<D0>()?.0,
-                        MassMatrix::from(s.matrix()),
-                        "mixed",
-                    ),
+                // the mixed vertex areas for ⋆₀ (the mass), the circumcentric ⋆₁ (so L)
+                let mixed = PerDegree::new(Circumcentric).star(0, MixedVoronoi);
+                match Calculus::<_, N>::with_dual(&g, mixed)?.hodge_pencil::<D0>() {
+                    Ok((l, m)) => (l, m, "mixed"),
                     Err(e) if choice.is_none() && is_unsupported(&e) => {
+                        let circ = Calculus::<_, N>::with_dual(&g, Circumcentric)?;
                         let (l, m) = circ.hodge_pencil::<D0>()?;
                         (l, m, "circumcentric")
                     }
