@@ -38,6 +38,7 @@
 //! a few arrays of one entry per vertex.
 
 use crate::DecError;
+use crate::triangle::{self, is_degenerate};
 use faer::sparse::{SparseColMat, SymbolicSparseColMat};
 use stokes_complex::ComplexError;
 
@@ -74,14 +75,6 @@ struct TriangleGeometry {
     cot: [f64; 3],
     sq: [f64; 3],
     area: f64,
-}
-
-/// `true` when the area is too small for the cotangents to mean anything, or not finite
-/// (NaN included).
-#[inline(always)]
-fn is_degenerate(area: f64, max_sq: f64) -> bool {
-    let usable = area.is_finite() && area > 1e-14 * max_sq;
-    !usable
 }
 
 #[inline(always)]
@@ -138,43 +131,32 @@ enum IntrinsicFailure {
     Degenerate(f64),
 }
 
-/// The geometry of a triangle from the lengths of the edges opposite its corners.
+/// The geometry of a triangle from the lengths of the edges opposite its corners (area and
+/// cotangents by [`crate::triangle`]).
 #[inline(always)]
 fn intrinsic_geometry(l: [f64; 3]) -> Result<TriangleGeometry, IntrinsicFailure> {
     if !(l[0].is_finite() && l[1].is_finite() && l[2].is_finite()) {
         return Err(IntrinsicFailure::NonFinite);
     }
-    // Heron's formula in Kahan's numerically stable form: a ≥ b ≥ c.
-    let (mut a, mut b, mut c) = (l[0], l[1], l[2]);
-    if a < b {
-        std::mem::swap(&mut a, &mut b);
-    }
-    if b < c {
-        std::mem::swap(&mut b, &mut c);
-    }
-    if a < b {
-        std::mem::swap(&mut a, &mut b);
-    }
-    // c − (a − b) < 0 is a strict violation of a ≤ b + c (the subtraction a − b of the two
-    // largest is exact whenever a ≤ 2b, i.e. for every valid triangle).
-    let slack = c - (a - b);
-    // (The lengths are finite here, so no NaN can slip through these comparisons.)
-    if c <= 0.0 || slack < 0.0 {
-        return Err(IntrinsicFailure::Invalid);
-    }
-    let product = (a + (b + c)) * slack * (c + (a - b)) * (a + (b - c));
-    let area = 0.25 * product.sqrt();
-    if is_degenerate(area, a * a) {
+    let Some(area) = triangle::area(l) else {
+        // a tight inequality is a degenerate triangle of area 0, a strict violation invalid
+        let s = {
+            let mut s = l;
+            s.sort_by(|x, y| y.total_cmp(x));
+            s
+        };
+        return Err(if s[2] > 0.0 && s[2] - (s[0] - s[1]) == 0.0 {
+            IntrinsicFailure::Degenerate(0.0)
+        } else {
+            IntrinsicFailure::Invalid
+        });
+    };
+    let sq = [l[0] * l[0], l[1] * l[1], l[2] * l[2]];
+    if is_degenerate(area, sq[0].max(sq[1]).max(sq[2])) {
         return Err(IntrinsicFailure::Degenerate(area));
     }
-    let sq = [l[0] * l[0], l[1] * l[1], l[2] * l[2]];
-    let inv = 0.25 / area;
     Ok(TriangleGeometry {
-        cot: [
-            (sq[1] + sq[2] - sq[0]) * inv,
-            (sq[2] + sq[0] - sq[1]) * inv,
-            (sq[0] + sq[1] - sq[2]) * inv,
-        ],
+        cot: triangle::cotangents_with_area(l, area),
         sq,
         area,
     })
@@ -255,6 +237,95 @@ pub fn assemble_intrinsic(
             lengths: corner_opposite_lengths,
         },
     )
+}
+
+/// The weighted graph Laplacian `L = d₀ᵀ diag(w) d₀` of edges with endpoints `edges[e]` and
+/// weights `weights[e]`, in `O(#edges + n_vertices)` plus a sort of each column: `L_ab =
+/// −Σ w_e` over the edges joining `a ≠ b` (multi-edges summed), `L_aa = Σ w_e` over the edges
+/// at `a`. With `w = ⋆₁` (any dual) it is the bare Laplacian of
+/// [`Calculus::laplacian`](crate::Calculus::laplacian), and with the circumcentric ⋆₁ of a
+/// triangle mesh the cotangent Laplacian of [`assemble`]. Every vertex gets a diagonal entry
+/// (0 if no edge touches it); an edge whose two ends agree (a loop) contributes nothing.
+///
+/// # Errors
+/// [`DecError::LengthMismatch`] unless there is one weight per edge;
+/// [`DecError::Complex`] with [`ComplexError::IndexOutOfRange`] for an endpoint
+/// `≥ n_vertices` (naming the edge).
+pub fn laplacian_from_edge_weights(
+    n_vertices: usize,
+    edges: &[[u32; 2]],
+    weights: &[f64],
+) -> Result<SparseColMat<usize, f64>, DecError> {
+    if weights.len() != edges.len() {
+        return Err(DecError::LengthMismatch {
+            what: "edge weights",
+            expected: edges.len(),
+            got: weights.len(),
+        });
+    }
+    let n = n_vertices;
+    let mut count = vec![1usize; n]; // the diagonal
+    for (e, &[a, b]) in edges.iter().enumerate() {
+        for v in [a, b] {
+            if v as usize >= n {
+                return Err(ComplexError::IndexOutOfRange {
+                    cell: e,
+                    vertex: u64::from(v),
+                    n_vertices: n,
+                }
+                .into());
+            }
+        }
+        if a != b {
+            count[a as usize] += 1;
+            count[b as usize] += 1;
+        }
+    }
+    let mut start = Vec::with_capacity(n + 1);
+    start.push(0);
+    for c in &count {
+        start.push(start.last().copied().unwrap_or(0) + c);
+    }
+    let mut fill = start[..n].to_vec();
+    let mut entries = vec![(0usize, 0f64); start[n]];
+    for v in 0..n {
+        entries[fill[v]] = (v, 0.0);
+        fill[v] += 1;
+    }
+    for (&[a, b], &w) in edges.iter().zip(weights) {
+        if a == b {
+            continue;
+        }
+        let (a, b) = (a as usize, b as usize);
+        entries[fill[a]] = (b, -w);
+        fill[a] += 1;
+        entries[fill[b]] = (a, -w);
+        fill[b] += 1;
+        // the diagonal sits first in its column
+        entries[start[a]].1 += w;
+        entries[start[b]].1 += w;
+    }
+    let mut col_ptr = Vec::with_capacity(n + 1);
+    let mut rows = Vec::with_capacity(start[n]);
+    let mut vals = Vec::with_capacity(start[n]);
+    col_ptr.push(0);
+    for c in 0..n {
+        let column = &mut entries[start[c]..start[c + 1]];
+        column.sort_unstable_by_key(|x| x.0);
+        for &(r, w) in column.iter() {
+            if rows.len() > col_ptr[c] && rows.last() == Some(&r) {
+                if let Some(x) = vals.last_mut() {
+                    *x += w;
+                }
+            } else {
+                rows.push(r);
+                vals.push(w);
+            }
+        }
+        col_ptr.push(rows.len());
+    }
+    let sym = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, rows);
+    Ok(SparseColMat::new(sym, vals))
 }
 
 /// Where the per-triangle geometry comes from.

@@ -98,14 +98,17 @@ mod form;
 mod geometry;
 pub mod hot;
 pub mod intrinsic;
+pub mod intrinsic_dual;
 pub mod lie;
 mod matrix;
 mod named;
 mod operator;
 pub mod ordering;
 pub mod par;
+mod per_degree;
 pub mod solve;
 pub mod spectrum;
+pub mod triangle;
 pub mod wedge;
 mod weighted;
 pub mod whitney;
@@ -122,12 +125,14 @@ pub use form::{Dual0, Dual1, Dual2, Dual3, Form, Primal0, Primal1, Primal2, Prim
 pub use geometry::{Geometry, Intrinsic, LocalSimplex, local_simplex};
 pub use hot::{Hot, HotOptions, HotReport};
 pub use intrinsic::{IntrinsicLaplacian, IntrinsicTriangulation, intrinsic_delaunay_laplacian};
+pub use intrinsic_dual::IntrinsicDelaunay;
 pub use matrix::Matrix;
 pub use named::{
     BUILTINS, Builtin, CellIndex, FORM_BUILTINS, FORM_OPERATOR_NAMES, FormBuiltin, NamedOperator,
     OPERATOR_NAMES, OperatorBuilder, VERTEX_OPERATOR_NAMES,
 };
 pub use operator::{Operator, Space};
+pub use per_degree::PerDegree;
 pub use wedge::WedgeDegree;
 pub use weighted::{Weighted, weighted_circumcenter, weighted_reference};
 pub use whitney::{TangentFrame, Triangles, WhitneyFace};
