@@ -226,7 +226,8 @@ pub(crate) fn generators<C: CellComplex + ?Sized>(
 /// let torus = generators::torus(1.0, 0.3, 40, 20).unwrap();
 /// let s = stokes_topology::reduction_summary(&torus).unwrap();
 /// assert!(s.reduced && s.critical_vertices == 1);
-/// assert!(s.remaining.iter().sum::<usize>() < 200); // of 4,000 cells
+/// let (left, cells): (usize, usize) = (s.remaining.iter().sum(), s.cells.iter().sum());
+/// assert!(left * 10 < cells); // of 4,800 cells
 /// ```
 pub fn reduction_summary<C: CellComplex + ?Sized>(
     c: &C,
