@@ -8,6 +8,11 @@
 //!
 //! Also measured: the whole `intrinsic_delaunay_laplacian` (flips plus the cotangent assembly
 //! on the result) on the same mesh.
+//!
+//! Every flip keeps the correspondence with the input (signposts), so `flip_to_delaunay_*` is
+//! intrinsic Delaunay *with correspondence* (target: under 1 s); `common_subdivision_*` traces
+//! every flipped edge over the input and builds the common subdivision of the flipped
+//! triangulation (target: under 2 s).
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -120,6 +125,22 @@ fn bench(c: &mut Criterion) {
             |mut t| black_box(t.flip_to_delaunay().expect("flips")),
             BatchSize::LargeInput,
         )
+    });
+    let mut flipped = input.clone();
+    flipped.flip_to_delaunay().expect("flips");
+    let sub = flipped.common_subdivision().expect("subdivision");
+    eprintln!(
+        "jittered lattice: common subdivision of {} polygons, {} vertices",
+        sub.num_faces(),
+        sub.num_vertices()
+    );
+    g.bench_function("common_subdivision_1M", |b| {
+        b.iter(|| black_box(flipped.common_subdivision().expect("subdivision")))
+    });
+    let mut flipped = sheared.clone();
+    flipped.flip_to_delaunay().expect("flips");
+    g.bench_function("common_subdivision_1M_sheared", |b| {
+        b.iter(|| black_box(flipped.common_subdivision().expect("subdivision")))
     });
     g.bench_function("intrinsic_delaunay_laplacian_1M", |b| {
         b.iter(|| {

@@ -153,6 +153,18 @@ pub enum DecError {
         /// The operator asked for.
         operator: &'static str,
     },
+    /// The correspondence of an intrinsic triangulation with its input failed at an edge
+    /// (a trace that leaves the surface or misses its end vertex, or a common-subdivision
+    /// polygon that does not close): a floating-point limit on nearly degenerate input.
+    #[error("the correspondence fails at intrinsic edge {edge} {vertices:?}: {reason}")]
+    Correspondence {
+        /// The intrinsic edge.
+        edge: usize,
+        /// Its endpoints.
+        vertices: [u32; 2],
+        /// What went wrong.
+        reason: &'static str,
+    },
     /// A numeric parameter is out of its range.
     #[error("{name} = {value} is invalid: {reason}")]
     InvalidParameter {

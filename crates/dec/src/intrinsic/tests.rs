@@ -1,0 +1,45 @@
+//! Unit tests of the correspondence on the smallest case: one flipped rhombus.
+
+use super::*;
+
+/// A rhombus with vertices (±√3, 0), (0, ±1) split along its long diagonal 0–1.
+fn rhombus() -> (Embedded<SurfaceMesh>, IntrinsicTriangulation) {
+    let s = 3f64.sqrt();
+    let pts = vec![
+        [-s, 0.0, 0.0],
+        [s, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.0, -1.0, 0.0],
+    ];
+    let mesh = SurfaceMesh::from_triangles(4, &[[0, 1, 2], [1, 0, 3]]).unwrap();
+    let mesh = Embedded::new(mesh, pts).unwrap();
+    let mut t = IntrinsicTriangulation::from_embedded(&mesh).unwrap();
+    assert_eq!(t.flip_to_delaunay().unwrap(), 1);
+    (mesh, t)
+}
+
+#[test]
+fn the_flipped_diagonal_crosses_the_old_one_at_the_centre() {
+    let (mesh, t) = rhombus();
+    let e = t.edge_vertices().iter().position(|&v| v == [2, 3]).unwrap();
+    let tr = t.trace_edge(e).unwrap();
+    assert!(!tr.shared);
+    assert_eq!(tr.crossings.len(), 1);
+    let c = tr.crossings[0];
+    assert!(
+        (c.t - 0.5).abs() < 1e-14 && (c.s - 1.0).abs() < 1e-14,
+        "{c:?}"
+    );
+    // the crossed input edge is the old diagonal 0–1
+    let m = mesh.complex();
+    let x = c.input_halfedge as usize;
+    assert_eq!(m.edge_vertices(m.edge(x)), [0, 1]);
+    let sub = t.common_subdivision().unwrap();
+    assert_eq!(sub.num_faces(), 4);
+    assert_eq!(sub.num_vertices(), 5);
+    for i in 0..4 {
+        // four right triangles of legs √3 and 1
+        assert!((sub.area(i) - 0.5 * 3f64.sqrt()).abs() < 1e-14);
+        assert_eq!(sub.face_vertices(i).len(), 3);
+    }
+}
