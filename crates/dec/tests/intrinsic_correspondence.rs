@@ -318,3 +318,60 @@ fn without_flips_the_subdivision_is_the_input() {
     let defect: f64 = cones.iter().map(|c| 2.0 * std::f64::consts::PI - c).sum();
     assert!((defect - 4.0 * std::f64::consts::PI).abs() < 1e-10);
 }
+
+/// Two fans of needles (angles ~10⁻⁴) in a 60 × 0.01 strip: flipped edges cross dozens of
+/// input edges.
+fn needle_fans(n: usize, h: f64) -> Embedded<SurfaceMesh> {
+    let b = |i: usize| i as u32;
+    let t = |i: usize| (n + 1 + i) as u32;
+    let mut pos = Vec::new();
+    for i in 0..=n {
+        pos.push([i as f64, 0.0, 0.0]);
+    }
+    for i in 0..=n {
+        pos.push([i as f64, h, 0.0]);
+    }
+    let mut tris = Vec::new();
+    for j in 0..n {
+        tris.push([b(0), t(j + 1), t(j)]);
+        tris.push([t(n), b(j), b(j + 1)]);
+    }
+    Embedded::new(SurfaceMesh::from_triangles(pos.len(), &tris).unwrap(), pos).unwrap()
+}
+
+#[test]
+fn needles_are_traced_across_many_input_edges() {
+    let m = needle_fans(60, 0.01);
+    let (t, sub) = delaunay(&m);
+    let pos = m.positions();
+    let longest = (0..t.lengths().len())
+        .map(|e| t.trace_edge(e).unwrap().crossings.len())
+        .max()
+        .unwrap();
+    assert!(longest > 20, "longest trace crosses {longest} edges");
+    // needles are ill-conditioned: a crossing's position along a needle moves by
+    // ~ ulp·ℓ²/area ≈ 1e-9 of its length, and a polygon's area by ~10 times that
+    for tf in 0..t.triangles().len() {
+        let want = t.area(tf).unwrap();
+        let got: f64 = sub
+            .faces_in_intrinsic_face(tf)
+            .iter()
+            .map(|&i| sub.area(i as usize))
+            .sum();
+        assert!(
+            (got - want).abs() <= 1e-7 * want,
+            "intrinsic face {tf}: {got} vs {want}"
+        );
+    }
+    // planar: located points keep their positions
+    for f in 0..m.complex().num_faces() {
+        let p = SurfacePoint {
+            face: f,
+            bary: [0.2, 0.3, 0.5],
+        };
+        let q = sub.locate_on_intrinsic(p).unwrap();
+        let tri = m.complex().triangles().unwrap()[f];
+        let d = dist(at(pos, tri, p.bary), at(pos, t.triangles()[q.face], q.bary));
+        assert!(d <= 1e-9, "face {f}: {d}");
+    }
+}

@@ -45,7 +45,8 @@ pub struct EdgeTrace {
     pub shared: bool,
 }
 
-/// The relative distance (to the edge length) within which a trace must meet its end vertex.
+/// The relative distance (to the edge length) within which a trace meets its end vertex: the
+/// unfolding loses about `ulp · ℓ² / area` per needle triangle crossed.
 const END_TOLERANCE: f64 = 1e-7;
 
 type P = [f64; 2];
@@ -176,10 +177,13 @@ impl IntrinsicTriangulation {
                 (prev(k), pc, pa)
             };
             if r.tail(prev(k)) == w {
+                // the end: the straight line reaches w (within rounding, which is ~10⁻⁹ of
+                // the length across needles), or would leave the face only beyond w
+                let gap = sub(end, pc);
+                let near = (gap[0] * gap[0] + gap[1] * gap[1]).sqrt() <= END_TOLERANCE * len;
                 let (s_exit, _) = ray_hits(d, np, nq);
-                if !(s_exit < len * (1.0 - 1e-9)) {
-                    let gap = sub(end, pc);
-                    if (gap[0] * gap[0] + gap[1] * gap[1]).sqrt() > END_TOLERANCE * len {
+                if near || !(s_exit < len * (1.0 - 1e-9)) {
+                    if !near {
                         return Err(fail("the trace misses its end vertex"));
                     }
                     if prev(k) != end_corner {
