@@ -88,6 +88,7 @@ fn delaunay(m: &Embedded<SurfaceMesh>) -> (IntrinsicTriangulation, CommonSubdivi
 fn subdivision_areas_sum_to_every_input_and_intrinsic_face() {
     for (name, m, _) in meshes() {
         let (t, sub) = delaunay(&m);
+        let input = IntrinsicTriangulation::from_embedded(&m).unwrap();
         let pos = m.positions();
         let tris = m.complex().triangles().unwrap();
         assert!(sub.num_faces() > tris.len(), "{name}: flips cut faces");
@@ -373,5 +374,50 @@ fn needles_are_traced_across_many_input_edges() {
         let tri = m.complex().triangles().unwrap()[f];
         let d = dist(at(pos, tri, p.bary), at(pos, t.triangles()[q.face], q.bary));
         assert!(d <= 1e-9, "face {f}: {d}");
+    }
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(32))]
+    /// Random planar meshes (sheared, jittered grids): the subdivision tiles both
+    /// triangulations and located points keep their positions.
+    #[test]
+    fn random_planar_meshes_tile_and_locate(
+        seed in 0u64..1000,
+        shear in 0.3f64..1.2,
+        amount in 0.0f64..0.45,
+    ) {
+        let m = sheared_grid(8, shear, amount, seed);
+        // an embedding of the plane: no folded triangle (else positions are no oracle)
+        let folded = m.complex().triangles().unwrap().iter().any(|t| {
+            let [a, b, c] = t.map(|v| m.positions()[v as usize]);
+            (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]) <= 0.0
+        });
+        proptest::prop_assume!(!folded);
+        let input = IntrinsicTriangulation::from_embedded(&m).unwrap();
+        let mut t = input.clone();
+        t.flip_to_delaunay().unwrap();
+        let sub = t.common_subdivision().unwrap();
+        let pos = m.positions();
+        let tris = m.complex().triangles().unwrap();
+        for (f, tri) in tris.iter().enumerate() {
+            let [a, b, c] = tri.map(|v| pos[v as usize]);
+            let want = area3(a, b, c);
+            let got: f64 = sub.faces_in_input_face(f).map(|i| sub.area(i)).sum();
+            // the area from the input's lengths (to rounding); the cross product of the
+            // positions agrees up to the conditioning of slivers
+            let exact = input.area(f).unwrap();
+            proptest::prop_assert!((got - exact).abs() <= 1e-12 * exact, "face {}: {} vs {}", f, got, exact);
+            proptest::prop_assert!((got - want).abs() <= 1e-9 * want, "face {}: {} vs {}", f, got, want);
+            let p = SurfacePoint { face: f, bary: [0.6, 0.25, 0.15] };
+            let q = sub.locate_on_intrinsic(p).unwrap();
+            let d = dist(at(pos, *tri, p.bary), at(pos, t.triangles()[q.face], q.bary));
+            proptest::prop_assert!(d <= 1e-10, "face {}: {}", f, d);
+        }
+        for tf in 0..t.triangles().len() {
+            let want = t.area(tf).unwrap();
+            let got: f64 = sub.faces_in_intrinsic_face(tf).iter().map(|&i| sub.area(i as usize)).sum();
+            proptest::prop_assert!((got - want).abs() <= 1e-12 * want);
+        }
     }
 }

@@ -43,3 +43,33 @@ fn the_flipped_diagonal_crosses_the_old_one_at_the_centre() {
         assert_eq!(sub.face_vertices(i).len(), 3);
     }
 }
+
+#[test]
+fn mollifying_after_flips_is_refused() {
+    let (_, mut t) = rhombus();
+    assert!(matches!(t.mollify(1.0), Err(DecError::Unsupported { .. })));
+    // a margin that holds already changes nothing and is fine
+    assert_eq!(t.mollify(0.0).unwrap(), 0.0);
+}
+
+#[test]
+fn signposts_of_the_flipped_diagonal_point_up_and_down() {
+    let (_, t) = rhombus();
+    let sp = t.signposts().unwrap();
+    let cones = t.cone_angles().unwrap();
+    // the boundary vertices 2 (top) and 3 (bottom) have cone angle 120°
+    let third = 2.0 * std::f64::consts::PI / 3.0;
+    assert!((cones[2] - third).abs() < 1e-14 && (cones[3] - third).abs() < 1e-14);
+    // the new diagonal leaves each of them through the middle of its corner
+    for h in 0..6 {
+        let f = h / 3;
+        let (a, b) = (t.triangles()[f][h % 3], t.triangles()[f][(h % 3 + 1) % 3]);
+        if [a.min(b), a.max(b)] == [2, 3] {
+            assert!(
+                (sp[h] - third / 2.0).abs() < 1e-14,
+                "half-edge {h}: {}",
+                sp[h]
+            );
+        }
+    }
+}
