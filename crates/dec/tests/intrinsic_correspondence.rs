@@ -421,3 +421,56 @@ proptest::proptest! {
         }
     }
 }
+
+/// A vector given in the frame of the triangle `corners` (origin at corner 0, x along corner
+/// 0 → 1, y towards corner 2) of a planar mesh, in world coordinates.
+fn world(pos: &[[f64; 3]], corners: [u32; 3], v: [f64; 2]) -> [f64; 2] {
+    let [a, b, c] = corners.map(|u| pos[u as usize]);
+    let x = [b[0] - a[0], b[1] - a[1]];
+    let n = (x[0] * x[0] + x[1] * x[1]).sqrt();
+    let x = [x[0] / n, x[1] / n];
+    // y is x turned +90°, on the side of corner 2 (the faces are counter-clockwise)
+    let mut y = [-x[1], x[0]];
+    if (c[0] - a[0]) * y[0] + (c[1] - a[1]) * y[1] < 0.0 {
+        y = [-y[0], -y[1]];
+    }
+    [v[0] * x[0] + v[1] * y[0], v[0] * x[1] + v[1] * y[1]]
+}
+
+#[test]
+fn tangent_vectors_move_rigidly_both_ways() {
+    for (name, m, planar) in meshes() {
+        let (t, sub) = delaunay(&m);
+        let pos = m.positions();
+        let tris = m.complex().triangles().unwrap();
+        let r = rand_vec(2 * tris.len(), 8);
+        for (f, tri) in tris.iter().enumerate() {
+            let p = SurfacePoint {
+                face: f,
+                bary: [0.3, 0.45, 0.25],
+            };
+            let v = [r[2 * f], r[2 * f + 1]];
+            let (q, w) = t.tangent_to_intrinsic(&sub, p, v).unwrap();
+            let norm = |a: [f64; 2]| (a[0] * a[0] + a[1] * a[1]).sqrt();
+            assert!(
+                (norm(v) - norm(w)).abs() <= 1e-12,
+                "{name}: lengths are kept"
+            );
+            let (back, v2) = t.tangent_to_input(&sub, q, w).unwrap();
+            assert_eq!(back.face, f);
+            assert!(
+                (v2[0] - v[0]).abs() <= 1e-10 && (v2[1] - v[1]).abs() <= 1e-10,
+                "{name}"
+            );
+            if planar {
+                // the same vector of the plane, whichever face's frame it is written in
+                let a = world(pos, *tri, v);
+                let b = world(pos, t.triangles()[q.face], w);
+                assert!(
+                    (a[0] - b[0]).abs() <= 1e-10 && (a[1] - b[1]).abs() <= 1e-10,
+                    "{name}: face {f}: {a:?} vs {b:?}"
+                );
+            }
+        }
+    }
+}

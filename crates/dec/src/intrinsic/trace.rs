@@ -64,7 +64,7 @@ fn sub(a: P, b: P) -> P {
 /// The third corner `c` of a triangle laid out left of the directed side `a → b`, with side
 /// lengths `|ab| = lab`, `|bc| = lbc`, `|ca| = lca` (law of cosines for the foot, the area for
 /// the height).
-fn third_corner(a: P, b: P, lab: f64, lbc: f64, lca: f64) -> Option<P> {
+pub(crate) fn third_corner(a: P, b: P, lab: f64, lbc: f64, lca: f64) -> Option<P> {
     let area = triangle::area([lab, lbc, lca])?;
     let ab = sub(b, a);
     let n = (ab[0] * ab[0] + ab[1] * ab[1]).sqrt();

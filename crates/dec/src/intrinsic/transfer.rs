@@ -1,9 +1,12 @@
 //! Moving points and data between the input and the intrinsic triangulation through their
 //! [`CommonSubdivision`]: point location both ways, P1 0-forms (shared vertices carry the
 //! same values; the subdivision's other vertices get the P1 interpolant of either side) and
-//! face data by L² projection, exact on constants.
+//! face data by L² projection, exact on constants; tangent vectors (and so n-direction
+//! fields) by the rigid motion that maps each polygon of one side onto the other.
 
+use super::IntrinsicTriangulation;
 use super::subdivision::{CommonSubdivision, SubdivisionVertex};
+use super::trace::third_corner;
 use crate::DecError;
 
 /// A point of a triangulated surface: a face and barycentric coordinates in it (`bary[c]`
@@ -86,6 +89,12 @@ impl CommonSubdivision {
     /// [`DecError::LengthMismatch`] for a face out of range, [`DecError::NonFinite`] for a
     /// non-finite coordinate.
     pub fn locate_on_intrinsic(&self, p: SurfacePoint) -> Result<SurfacePoint, DecError> {
+        Ok(self.polygon_on_intrinsic(p)?.1)
+    }
+
+    /// The intrinsic face and barycentric coordinates of an input point, with the polygon
+    /// that contains it.
+    fn polygon_on_intrinsic(&self, p: SurfacePoint) -> Result<(usize, SurfacePoint), DecError> {
         Self::check_point(p, self.num_input_faces())?;
         let (i, bary) = self
             .map_point(self.faces_in_input_face(p.face), p.bary, |i| {
@@ -95,10 +104,8 @@ impl CommonSubdivision {
                 simplex: p.face,
                 dim: 2,
             })?;
-        Ok(SurfacePoint {
-            face: self.intrinsic_face(i),
-            bary,
-        })
+        let face = self.intrinsic_face(i);
+        Ok((i, SurfacePoint { face, bary }))
     }
 
     /// The input face and barycentric coordinates of a point of the intrinsic triangulation
@@ -107,6 +114,10 @@ impl CommonSubdivision {
     /// # Errors
     /// As [`locate_on_intrinsic`](Self::locate_on_intrinsic).
     pub fn locate_on_input(&self, p: SurfacePoint) -> Result<SurfacePoint, DecError> {
+        Ok(self.polygon_on_input(p)?.1)
+    }
+
+    fn polygon_on_input(&self, p: SurfacePoint) -> Result<(usize, SurfacePoint), DecError> {
         Self::check_point(p, self.num_intrinsic_faces())?;
         let polygons = self
             .faces_in_intrinsic_face(p.face)
@@ -120,10 +131,8 @@ impl CommonSubdivision {
                 simplex: p.face,
                 dim: 2,
             })?;
-        Ok(SurfacePoint {
-            face: self.input_face(i),
-            bary,
-        })
+        let face = self.input_face(i);
+        Ok((i, SurfacePoint { face, bary }))
     }
 
     fn check_len(values: &[f64], expected: usize, what: &'static str) -> Result<(), DecError> {
@@ -221,4 +230,96 @@ impl CommonSubdivision {
         }
         sum.iter().zip(&weight).map(|(s, w)| s / w).collect()
     }
+}
+
+/// The corners of a triangle in its own frame: corner 0 at the origin, corner 1 on the
+/// positive x axis, corner 2 above it; `l[c]` the length of side `c → c + 1`.
+fn face_frame(l: [f64; 3]) -> Option<[[f64; 2]; 3]> {
+    let (p0, p1) = ([0.0, 0.0], [l[0], 0.0]);
+    Some([p0, p1, third_corner(p0, p1, l[0], l[1], l[2])?])
+}
+
+fn in_frame(frame: &[[f64; 2]; 3], b: [f64; 3]) -> [f64; 2] {
+    [0, 1].map(|k| (0..3).map(|c| b[c] * frame[c][k]).sum())
+}
+
+impl IntrinsicTriangulation {
+    /// The frame of intrinsic face `t` (see [`tangent_to_input`](Self::tangent_to_input)).
+    fn intrinsic_frame(&self, t: usize) -> Result<[[f64; 2]; 3], DecError> {
+        let l = [0, 1, 2].map(|c| self.lengths[self.he_edge[3 * t + c] as usize]);
+        face_frame(l).ok_or(DecError::InvalidMetric { simplex: t, dim: 2 })
+    }
+
+    fn input_frame(&self, f: usize) -> Result<[[f64; 2]; 3], DecError> {
+        let r = self.reference()?;
+        let l = [0, 1, 2].map(|c| r.len(3 * f + c));
+        face_frame(l).ok_or(DecError::InvalidMetric { simplex: f, dim: 2 })
+    }
+
+    /// The angle by which polygon `i` of `sub` turns from its input face's frame to its
+    /// intrinsic face's frame (the correspondence is a rotation plus a translation on it).
+    fn polygon_rotation(&self, sub: &CommonSubdivision, i: usize) -> Result<f64, DecError> {
+        let fin = self.input_frame(sub.input_face(i))?;
+        let fit = self.intrinsic_frame(sub.intrinsic_face(i))?;
+        let (bi, bt) = (sub.input_barycentric(i), sub.intrinsic_barycentric(i));
+        // the chord from corner 0 to the farthest corner, in both frames
+        let a = in_frame(&fin, bi[0]);
+        let (mut best, mut k) = (-1.0, 1);
+        for (j, b) in bi.iter().enumerate().skip(1) {
+            let p = in_frame(&fin, *b);
+            let d = (p[0] - a[0]).powi(2) + (p[1] - a[1]).powi(2);
+            if d > best {
+                (best, k) = (d, j);
+            }
+        }
+        let (p, q) = (in_frame(&fin, bi[k]), in_frame(&fit, bt[k]));
+        let a2 = in_frame(&fit, bt[0]);
+        let from = (p[1] - a[1]).atan2(p[0] - a[0]);
+        let to = (q[1] - a2[1]).atan2(q[0] - a2[0]);
+        Ok(to - from)
+    }
+
+    /// A tangent vector at a point of the input surface, moved to the intrinsic triangulation:
+    /// the point is located ([`CommonSubdivision::locate_on_intrinsic`]) and the vector
+    /// rotated by the angle between the two faces' frames over the polygon containing it.
+    /// Vectors are given in the *frame of their face*: origin at corner 0, x axis along the
+    /// side from corner 0 to corner 1, y axis turned +90° towards corner 2 (the faces'
+    /// orientation). An n-direction field's representative angle θ moves to θ + the same
+    /// rotation. The correspondence is an isometry (metric-preserving flips), so lengths are
+    /// kept.
+    ///
+    /// # Errors
+    /// Those of [`CommonSubdivision::locate_on_intrinsic`] and of the frames (a degenerate
+    /// triangle).
+    pub fn tangent_to_intrinsic(
+        &self,
+        sub: &CommonSubdivision,
+        p: SurfacePoint,
+        v: [f64; 2],
+    ) -> Result<(SurfacePoint, [f64; 2]), DecError> {
+        let (i, q) = sub.polygon_on_intrinsic(p)?;
+        let a = self.polygon_rotation(sub, i)?;
+        Ok((q, rotate(v, a)))
+    }
+
+    /// A tangent vector at a point of the intrinsic triangulation moved to the input surface
+    /// (the inverse of [`tangent_to_intrinsic`](Self::tangent_to_intrinsic)).
+    ///
+    /// # Errors
+    /// As [`tangent_to_intrinsic`](Self::tangent_to_intrinsic).
+    pub fn tangent_to_input(
+        &self,
+        sub: &CommonSubdivision,
+        p: SurfacePoint,
+        v: [f64; 2],
+    ) -> Result<(SurfacePoint, [f64; 2]), DecError> {
+        let (i, q) = sub.polygon_on_input(p)?;
+        let a = self.polygon_rotation(sub, i)?;
+        Ok((q, rotate(v, -a)))
+    }
+}
+
+fn rotate(v: [f64; 2], a: f64) -> [f64; 2] {
+    let (s, c) = a.sin_cos();
+    [c * v[0] - s * v[1], s * v[0] + c * v[1]]
 }
