@@ -222,7 +222,9 @@ impl IntrinsicTriangulation {
             }
         };
         self.flips += done;
-        self.rebuild_incidence()?;
+        if done > 0 {
+            self.boundary = std::sync::OnceLock::new();
+        }
         result
     }
 
@@ -233,8 +235,6 @@ impl IntrinsicTriangulation {
         let t = self.twin[h] as usize;
         let (f, g) = (h / 3, t / 3);
         let (hn, hp, tn, tp) = (next(h), prev(h), next(t), prev(t));
-        let i = self.faces[f][h % 3];
-        let j = self.faces[f][hn % 3];
         let k = self.faces[f][hp % 3];
         let l = self.faces[g][tp % 3];
         if k == l {
@@ -279,6 +279,27 @@ impl IntrinsicTriangulation {
                 self.signpost[hn],
             ))
         };
+        Ok(Some(self.rewire(e, lkl, new_signposts)))
+    }
+
+    /// The combinatorial part of a flip of interior edge `e` (quad `i, l, j, k`, `k ≠ l`):
+    /// the triangles become `(k, i, l)` and `(l, j, k)`, edge `e` joins k and l with length
+    /// `lkl`; the signposts (`k→l`, `l→k`, then the four outer ones) when tracked. Returns the
+    /// four outer edges.
+    fn rewire(
+        &mut self,
+        e: usize,
+        lkl: f64,
+        new_signposts: Option<(f64, f64, f64, f64, f64, f64)>,
+    ) -> [u32; 4] {
+        let h = self.edge_he[e] as usize;
+        let t = self.twin[h] as usize;
+        let (f, g) = (h / 3, t / 3);
+        let (hn, hp, tn, tp) = (next(h), prev(h), next(t), prev(t));
+        let i = self.faces[f][h % 3];
+        let j = self.faces[f][hn % 3];
+        let k = self.faces[f][hp % 3];
+        let l = self.faces[g][tp % 3];
         let outer = [hp, tn, tp, hn]; // k→i, i→l, l→j, j→k
         let saved: Vec<(u32, u32)> = outer
             .iter()
@@ -316,6 +337,74 @@ impl IntrinsicTriangulation {
         self.edge_vertices[e] = [k.min(l), k.max(l)];
         self.lengths[e] = lkl;
         self.original[e] = false;
-        Ok(Some([saved[0].0, saved[1].0, saved[2].0, saved[3].0]))
+        [saved[0].0, saved[1].0, saved[2].0, saved[3].0]
+    }
+
+    /// Flips interior edge `e` and gives it the new length `length`, with no geometric check:
+    /// the primitive of flows that change the metric and choose the new length themselves
+    /// (the Ptolemy flips of a discrete conformal flow: `ℓ_kl = (ℓ_ik ℓ_jl + ℓ_il ℓ_jk)/ℓ_ij`,
+    /// Penner coordinates, whose lengths need not satisfy the triangle inequalities at the
+    /// base metric). The triangles of the quad `i, l, j, k` around `e = ij` become `(k, i, l)`
+    /// and `(l, j, k)`, keeping their ids, exactly as in
+    /// [`flip_to_delaunay`](Self::flip_to_delaunay). Such a flip ends the metric-preserving
+    /// correspondence (signposts): afterwards [`trace_edge`](Self::trace_edge) and
+    /// [`common_subdivision`](Self::common_subdivision) answer
+    /// [`DecError::Unsupported`]. Returns the four outer edges of the quad (`k→i`, `i→l`,
+    /// `l→j`, `j→k`), or `None`, changing nothing, for a boundary edge, an edge whose two
+    /// triangles are one, or a quad with `k = l`.
+    pub fn flip_with_length(&mut self, e: usize, length: f64) -> Option<[u32; 4]> {
+        let h = self.edge_he[e] as usize;
+        let t = self.twin[h];
+        if t == NONE || t as usize / 3 == h / 3 {
+            return None;
+        }
+        let t = t as usize;
+        if self.faces[h / 3][prev(h) % 3] == self.faces[t / 3][prev(t) % 3] {
+            return None;
+        }
+        if !matches!(
+            self.correspondence,
+            signpost::Correspondence::Unavailable(_)
+        ) {
+            self.signpost.clear();
+            self.correspondence = signpost::Correspondence::Unavailable(DecError::Unsupported {
+                operator: "intrinsic correspondence".into(),
+                dual: "intrinsic-delaunay".into(),
+                reason: "flips with a given length changed the metric; the signpost \
+                         correspondence holds for metric-preserving flips only"
+                    .into(),
+            });
+        }
+        let outer = self.rewire(e, length, None);
+        self.flips += 1;
+        self.boundary = std::sync::OnceLock::new();
+        Some(outer)
+    }
+
+    /// The tail vertex of half-edge `h` (`triangles()[h / 3][h % 3]`).
+    #[inline]
+    pub fn halfedge_tail(&self, h: usize) -> u32 {
+        self.faces[h / 3][h % 3]
+    }
+
+    /// The head vertex of half-edge `h`.
+    #[inline]
+    pub fn halfedge_head(&self, h: usize) -> u32 {
+        self.faces[h / 3][next(h) % 3]
+    }
+
+    /// The edge of every half-edge `3f + c`.
+    pub fn halfedge_edges(&self) -> &[u32] {
+        &self.he_edge
+    }
+
+    /// The twin of every half-edge (`NONE` on the boundary).
+    pub fn twins(&self) -> &[u32] {
+        &self.twin
+    }
+
+    /// One half-edge of every edge.
+    pub fn edge_halfedges(&self) -> &[u32] {
+        &self.edge_he
     }
 }

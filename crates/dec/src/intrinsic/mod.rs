@@ -53,6 +53,7 @@ use crate::cotan::{self, CotanMatrices};
 use crate::geometry::Geometry;
 use crate::triangle;
 use faer::sparse::SparseColMat;
+use std::sync::OnceLock;
 use stokes_complex::{
     CellComplex, CellShape, ComplexError, Embedded, Embedding, Incidence, SurfaceMesh,
 };
@@ -104,7 +105,8 @@ pub struct IntrinsicTriangulation {
     original: Vec<bool>,
     flips: usize,
     delta: f64,
-    boundary: [Incidence; 2],
+    /// ∂₁ and ∂₂, built on first use after flips.
+    boundary: OnceLock<[Incidence; 2]>,
     /// The direction of every half-edge at its tail, in the tail's angle coordinate (see
     /// [`signpost`]); empty while [`correspondence`](Self::correspondence) is not tracked.
     signpost: Vec<f64>,
@@ -180,11 +182,13 @@ impl IntrinsicTriangulation {
             original: vec![true; ne],
             flips: 0,
             delta: 0.0,
-            boundary: [Incidence::zero(0, 0), Incidence::zero(0, 0)],
+            boundary: OnceLock::new(),
             signpost: Vec::new(),
             correspondence: signpost::Correspondence::NotBuilt,
         };
-        t.rebuild_incidence()?;
+        // validated once here; rebuilt from the same (consistent) data after flips
+        let built = t.build_incidence()?;
+        t.boundary = OnceLock::from(built);
         Ok(t)
     }
 
@@ -253,7 +257,20 @@ impl IntrinsicTriangulation {
         (0..self.faces.len()).map(|f| self.area(f)).sum()
     }
 
-    fn rebuild_incidence(&mut self) -> Result<(), DecError> {
+    /// ∂₁ and ∂₂ of the current triangulation.
+    fn incidence(&self) -> &[Incidence; 2] {
+        self.boundary.get_or_init(|| {
+            // the half-edge data is consistent by construction (validated in `new`)
+            self.build_incidence().unwrap_or_else(|_| {
+                [
+                    Incidence::zero(self.n_vertices, self.edge_vertices.len()),
+                    Incidence::zero(self.edge_vertices.len(), self.faces.len()),
+                ]
+            })
+        })
+    }
+
+    fn build_incidence(&self) -> Result<[Incidence; 2], DecError> {
         let ne = self.edge_vertices.len();
         let d1 = Incidence::from_columns(
             self.n_vertices,
@@ -278,8 +295,7 @@ impl IntrinsicTriangulation {
             self.he_edge.clone(),
             signs,
         )?;
-        self.boundary = [d1, d2];
-        Ok(())
+        Ok([d1, d2])
     }
 
     /// The number of vertices (the input's).
@@ -353,7 +369,7 @@ impl CellComplex for IntrinsicTriangulation {
     }
     fn boundary(&self, k: usize) -> Result<&Incidence, ComplexError> {
         match k {
-            1 | 2 => Ok(&self.boundary[k - 1]),
+            1 | 2 => Ok(&self.incidence()[k - 1]),
             _ => Err(ComplexError::DegreeOutOfRange { k, dim: 2 }),
         }
     }

@@ -73,3 +73,40 @@ fn signposts_of_the_flipped_diagonal_point_up_and_down() {
         }
     }
 }
+
+#[test]
+fn a_flip_with_a_given_length_rewires_like_a_delaunay_flip_and_ends_the_correspondence() {
+    let (_, flipped) = rhombus();
+    let s = 3f64.sqrt();
+    let pts = vec![
+        [-s, 0.0, 0.0],
+        [s, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.0, -1.0, 0.0],
+    ];
+    let mesh = SurfaceMesh::from_triangles(4, &[[0, 1, 2], [1, 0, 3]]).unwrap();
+    let mesh = Embedded::new(mesh, pts).unwrap();
+    let mut t = IntrinsicTriangulation::from_embedded(&mesh).unwrap();
+    let e = t.edge_vertices().iter().position(|&v| v == [0, 1]).unwrap();
+    // Ptolemy's length of the other diagonal, (ℓ₀₂ℓ₁₃ + ℓ₀₃ℓ₁₂)/ℓ₀₁ = (4 + 4)/(2√3): the
+    // rhombus is not cyclic, so it differs from the Euclidean 2
+    let ptolemy = 8.0 / (2.0 * s);
+    let outer = t.flip_with_length(e, ptolemy).unwrap();
+    assert_eq!(outer.len(), 4);
+    assert_eq!(t.triangles(), flipped.triangles());
+    assert_eq!(t.edge_vertices(), flipped.edge_vertices());
+    assert_eq!(t.lengths()[e], ptolemy);
+    assert_eq!(t.num_flips(), 1);
+    assert!(matches!(t.trace_edge(e), Err(DecError::Unsupported { .. })));
+    // ∂∂ = 0 on the rebuilt incidence, and a boundary edge is not flipped
+    let d1 = t.boundary(1).unwrap().to_dense();
+    let d2 = t.boundary(2).unwrap().to_dense();
+    for v in 0..4 {
+        for f in 0..2 {
+            let s: i64 = (0..5).map(|k| d1[v][k] as i64 * d2[k][f] as i64).sum();
+            assert_eq!(s, 0);
+        }
+    }
+    let b = (0..5).find(|&k| k != e).unwrap();
+    assert_eq!(t.flip_with_length(b, 1.0), None);
+}
