@@ -7,7 +7,7 @@ use stokes_dec::intrinsic::{FLIPS_PER_EDGE, IntrinsicTriangulation};
 use stokes_dec::*;
 
 mod common;
-use common::{Lcg, sheared_grid};
+use common::{Lcg, bumpy_sphere, needle_fans, sheared_grid};
 
 fn lengths(m: &Embedded<SurfaceMesh>) -> Vec<f64> {
     EdgeLengths::from_embedding(m).unwrap().as_slice().to_vec()
@@ -147,24 +147,6 @@ fn delaunay_meshes_are_left_alone() {
 
 /// A rectangle 0..n × 0..h whose triangulation is two fans of needles: from the bottom-left
 /// corner to every top vertex and from the top-right corner to every bottom vertex.
-fn needle_fans(n: usize, h: f64) -> Embedded<SurfaceMesh> {
-    let b = |i: usize| i as u32;
-    let t = |i: usize| (n + 1 + i) as u32;
-    let mut pos = Vec::new();
-    for i in 0..=n {
-        pos.push([i as f64, 0.0, 0.0]);
-    }
-    for i in 0..=n {
-        pos.push([i as f64, h, 0.0]);
-    }
-    let mut tris = Vec::new();
-    for j in 0..n {
-        tris.push([b(0), t(j + 1), t(j)]);
-        tris.push([t(n), b(j), b(j + 1)]);
-    }
-    Embedded::new(SurfaceMesh::from_triangles(pos.len(), &tris).unwrap(), pos).unwrap()
-}
-
 fn min_angle(l: [f64; 3]) -> f64 {
     (0..3)
         .map(|i| {
@@ -318,28 +300,6 @@ fn bad_input_is_refused_with_typed_errors() {
         IntrinsicTriangulation::new(&quad, &[1.0; 4]),
         Err(DecError::Unsupported { .. })
     ));
-}
-
-/// A jittered icosphere: curved, with many non-Delaunay edges.
-fn bumpy_sphere() -> Embedded<SurfaceMesh> {
-    let s = generators::icosphere(2).unwrap();
-    let mut rng = Lcg(11);
-    let pos: Vec<[f64; 3]> = s
-        .positions()
-        .iter()
-        .map(|p| {
-            let r = 1.0 + 0.15 * rng.next();
-            let q = [
-                p[0] + 0.08 * rng.next(),
-                p[1] + 0.08 * rng.next(),
-                p[2] + 0.08 * rng.next(),
-            ];
-            let n = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2]).sqrt();
-            [r * q[0] / n, r * q[1] / n, r * q[2] / n]
-        })
-        .collect();
-    let (mesh, _) = s.into_parts();
-    Embedded::new(mesh, pos).unwrap()
 }
 
 #[test]

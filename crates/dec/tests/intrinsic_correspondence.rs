@@ -8,7 +8,7 @@ use stokes_complex::{Embedded, SurfaceMesh, generators};
 use stokes_dec::intrinsic::{CommonSubdivision, IntrinsicTriangulation, SurfacePoint};
 
 mod common;
-use common::{Lcg, jitter, rand_vec, sheared_grid};
+use common::{bumpy_sphere, jitter, needle_fans, rand_vec, sheared_grid};
 
 fn dist(p: [f64; 3], q: [f64; 3]) -> f64 {
     ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt()
@@ -34,28 +34,6 @@ fn area3(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> f64 {
         u[0] * v[1] - u[1] * v[0],
     ];
     0.5 * (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt()
-}
-
-/// A jittered icosphere: curved, closed, with many non-Delaunay edges.
-fn bumpy_sphere() -> Embedded<SurfaceMesh> {
-    let s = generators::icosphere(2).unwrap();
-    let mut rng = Lcg(11);
-    let pos: Vec<[f64; 3]> = s
-        .positions()
-        .iter()
-        .map(|p| {
-            let r = 1.0 + 0.15 * rng.next();
-            let q = [
-                p[0] + 0.08 * rng.next(),
-                p[1] + 0.08 * rng.next(),
-                p[2] + 0.08 * rng.next(),
-            ];
-            let n = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2]).sqrt();
-            [r * q[0] / n, r * q[1] / n, r * q[2] / n]
-        })
-        .collect();
-    let (mesh, _) = s.into_parts();
-    Embedded::new(mesh, pos).unwrap()
 }
 
 /// The test meshes, each with whether it is planar: sheared grids (every diagonal the long
@@ -99,6 +77,13 @@ fn subdivision_areas_sum_to_every_input_and_intrinsic_face() {
             assert!(
                 (got - want).abs() <= 1e-12 * want,
                 "{name}: input face {f}: {got} vs {want}"
+            );
+            // and, to rounding, the area from the input's lengths (the cross product above
+            // agrees up to the conditioning of slivers)
+            let exact = input.area(f).unwrap();
+            assert!(
+                (got - exact).abs() <= 1e-14 * exact,
+                "{name}: input face {f}"
             );
         }
         for tf in 0..t.triangles().len() {
@@ -318,26 +303,6 @@ fn without_flips_the_subdivision_is_the_input() {
     // Gauss–Bonnet: Σ (2π − Θᵥ) = 2πχ = 4π on a sphere
     let defect: f64 = cones.iter().map(|c| 2.0 * std::f64::consts::PI - c).sum();
     assert!((defect - 4.0 * std::f64::consts::PI).abs() < 1e-10);
-}
-
-/// Two fans of needles (angles ~10⁻⁴) in a 60 × 0.01 strip: flipped edges cross dozens of
-/// input edges.
-fn needle_fans(n: usize, h: f64) -> Embedded<SurfaceMesh> {
-    let b = |i: usize| i as u32;
-    let t = |i: usize| (n + 1 + i) as u32;
-    let mut pos = Vec::new();
-    for i in 0..=n {
-        pos.push([i as f64, 0.0, 0.0]);
-    }
-    for i in 0..=n {
-        pos.push([i as f64, h, 0.0]);
-    }
-    let mut tris = Vec::new();
-    for j in 0..n {
-        tris.push([b(0), t(j + 1), t(j)]);
-        tris.push([t(n), b(j), b(j + 1)]);
-    }
-    Embedded::new(SurfaceMesh::from_triangles(pos.len(), &tris).unwrap(), pos).unwrap()
 }
 
 #[test]

@@ -69,6 +69,48 @@ pub fn sheared_grid(n: usize, shear: f64, jitter: f64, seed: u64) -> Embedded<Su
     Embedded::new(mesh, pos).unwrap()
 }
 
+/// A jittered icosphere: curved, closed, with many non-Delaunay edges.
+pub fn bumpy_sphere() -> Embedded<SurfaceMesh> {
+    let s = generators::icosphere(2).unwrap();
+    let mut rng = Lcg(11);
+    let pos: Vec<[f64; 3]> = s
+        .positions()
+        .iter()
+        .map(|p| {
+            let r = 1.0 + 0.15 * rng.next();
+            let q = [
+                p[0] + 0.08 * rng.next(),
+                p[1] + 0.08 * rng.next(),
+                p[2] + 0.08 * rng.next(),
+            ];
+            let n = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2]).sqrt();
+            [r * q[0] / n, r * q[1] / n, r * q[2] / n]
+        })
+        .collect();
+    let (mesh, _) = s.into_parts();
+    Embedded::new(mesh, pos).unwrap()
+}
+
+/// Two fans of needles (angles ~10⁻⁴) along a strip of height `h`: the
+/// classic bad case of intrinsic Delaunay flipping.
+pub fn needle_fans(n: usize, h: f64) -> Embedded<SurfaceMesh> {
+    let b = |i: usize| i as u32;
+    let t = |i: usize| (n + 1 + i) as u32;
+    let mut pos = Vec::new();
+    for i in 0..=n {
+        pos.push([i as f64, 0.0, 0.0]);
+    }
+    for i in 0..=n {
+        pos.push([i as f64, h, 0.0]);
+    }
+    let mut tris = Vec::new();
+    for j in 0..n {
+        tris.push([b(0), t(j + 1), t(j)]);
+        tris.push([t(n), b(j), b(j + 1)]);
+    }
+    Embedded::new(SurfaceMesh::from_triangles(pos.len(), &tris).unwrap(), pos).unwrap()
+}
+
 /// Σ_σ |σ|·|⋆σ| over the k-simplices (C(n, k) times the volume of the mesh for any dual).
 pub fn primal_dual_product(v: &Volumes, k: usize) -> f64 {
     v.primal[k]
