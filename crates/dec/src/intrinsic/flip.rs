@@ -177,7 +177,6 @@ impl IntrinsicTriangulation {
         for f in 0..self.faces.len() {
             self.area(f)?;
         }
-        self.track_correspondence();
         let ne = self.lengths.len();
         let mut stack: Vec<u32> = (0..ne as u32)
             .rev()
@@ -206,6 +205,9 @@ impl IntrinsicTriangulation {
                     limit: max_flips,
                 });
             }
+            // the input's signposts are taken before the first flip (nothing to pay when the
+            // input is Delaunay already)
+            self.track_correspondence();
             match self.flip(e) {
                 Ok(Some(outer)) => {
                     done += 1;

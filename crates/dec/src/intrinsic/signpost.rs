@@ -225,7 +225,8 @@ impl IntrinsicTriangulation {
     /// The signpost of every half-edge `3f + c` (from `triangles()[f][c]` to the next corner):
     /// its direction at its tail vertex v as an angle in `[0, Θᵥ)`, counter-clockwise (in the
     /// faces' orientation) from the reference direction of v, the same frame as the input's
-    /// half-edges (see the [module documentation](self)).
+    /// half-edges (Sharp, Soliman & Crane, "Navigating intrinsic triangulations", 2019; see the
+    /// [module documentation](crate::intrinsic)).
     ///
     /// # Errors
     /// [`DecError::InvalidMetric`] naming a triangle its lengths cannot realise;
