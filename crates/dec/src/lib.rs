@@ -96,6 +96,7 @@ mod dual;
 mod error;
 mod form;
 mod geometry;
+mod graph_laplacian;
 pub mod hot;
 pub mod intrinsic;
 pub mod intrinsic_dual;
